@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.25)
+project(antsm VERSION 0.1.0 DESCRIPTION "Networked manipulator and teleoperation firmware with a SIL harness"
+        LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Host builds hold the HAL backends, the SIL harness and the tests; a cross build for a
+# Cortex-M target builds the firmware libraries only (see toolchain/).
+if(CMAKE_CROSSCOMPILING)
+  set(antsm_host_default OFF)
+else()
+  set(antsm_host_default ON)
+endif()
+option(ANTSM_HOST "Build the host-only parts: HAL backends, SIL, tools and tests" ${antsm_host_default})
+set(ANTSM_SANITIZERS "" CACHE STRING "Sanitizers for host code, e.g. address,undefined")
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/toolchain/cmake")
+include(AntsmCompileOptions)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_subdirectory(firmware)
+
+if(ANTSM_HOST)
+  enable_testing()
+  add_subdirectory(hal)
+  add_subdirectory(sil)
+  add_subdirectory(tests)
+endif()

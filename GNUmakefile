@@ -1,0 +1,28 @@
+# Thin front door; the scripts do the work (see README.md).
+.PHONY: demo test bench lint format bootstrap clean
+
+demo:
+	@scripts/demo.sh
+
+test:
+	@scripts/run_tests.sh
+
+bench:
+	@scripts/bootstrap.sh host
+	@cmake --preset host-release >/dev/null
+	@cmake --build --preset host-release --target antsm_bench_models
+	@build/host-release/tests/antsm_bench_models --benchmark_min_time=0.5
+
+lint:
+	@scripts/lint.sh format
+	@cmake --preset host-release >/dev/null
+	@scripts/lint.sh tidy build/host-release
+
+format:
+	@git ls-files -co --exclude-standard -- '*.cpp' '*.hpp' '*.h' | xargs clang-format -i
+
+bootstrap:
+	@scripts/bootstrap.sh host
+
+clean:
+	rm -rf build out

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Installs the Debian packages the build needs, and nothing else.
+# Idempotent: when everything is present it only queries dpkg and exits.
+# Usage: scripts/bootstrap.sh [host|all]   (default: host)
+set -euo pipefail
+
+profile="${1:-host}"
+
+host_packages=(
+  cmake ninja-build g++ make pkg-config
+  libeigen3-dev
+  libgtest-dev libgmock-dev
+  catch2
+  libbenchmark-dev
+  libcli11-dev
+  libtomlplusplus-dev
+  python3 python3-matplotlib
+  clang clang-format clang-tidy libclang-rt-14-dev
+  valgrind
+)
+
+case "$profile" in
+  host) packages=("${host_packages[@]}") ;;
+  all)  packages=("${host_packages[@]}") ;;
+  *) echo "bootstrap: unknown profile '$profile' (expected: host or all)" >&2; exit 2 ;;
+esac
+
+missing=()
+for p in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+  [[ "$status" == "install ok installed" ]] || missing+=("$p")
+done
+
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+
+echo "bootstrap: installing missing Debian packages: ${missing[*]}"
+sudo_cmd=()
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "bootstrap: not root and no sudo; install: ${missing[*]}" >&2; exit 1; }
+  sudo_cmd=(sudo)
+fi
+export DEBIAN_FRONTEND=noninteractive
+if ! "${sudo_cmd[@]}" apt-get install -y --no-install-recommends "${missing[@]}"; then
+  "${sudo_cmd[@]}" apt-get update
+  "${sudo_cmd[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
+fi
