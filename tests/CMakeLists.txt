@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(antsm_test_support INTERFACE)
+target_include_directories(antsm_test_support INTERFACE "${PROJECT_SOURCE_DIR}")
+target_link_libraries(antsm_test_support INTERFACE GTest::gtest GTest::gtest_main)
+
+add_subdirectory(unit)
+
+# Benchmarks: built with the tests so they never rot; ctest runs each once, briefly, as a
+# smoke test (label bench). Figures for BENCHMARKS.md come from `make bench`.
+find_package(benchmark REQUIRED)
+add_executable(antsm_bench_models bench/bench_models.cpp)
+target_link_libraries(antsm_bench_models PRIVATE antsm::firmware benchmark::benchmark antsm_warnings)
+target_include_directories(antsm_bench_models PRIVATE "${PROJECT_SOURCE_DIR}")
+add_test(NAME bench_models_smoke COMMAND antsm_bench_models --benchmark_min_time=0.001)
+set_tests_properties(bench_models_smoke PROPERTIES LABELS "bench")
+
+# House rules of DESIGN.md that a compiler does not check.
+add_test(NAME firmware_layering COMMAND "${PROJECT_SOURCE_DIR}/scripts/check_layers.sh" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(firmware_layering PROPERTIES LABELS "unit")
