@@ -1,0 +1,36 @@
+// What a manipulator model provides, as a C++20 concept, so controllers and the plant take
+// the model as a template parameter (no virtual call on the 1 kHz path).
+#pragma once
+
+#include "firmware/math/types.hpp"
+#include "firmware/model/dh.hpp"
+#include "firmware/model/pose.hpp"
+
+#include <concepts>
+
+namespace antsm::model {
+
+// Mechanical limits of one arm (Table 3.4 for the Omni). Unlimited entries are +inf.
+template <int N>
+struct JointLimits {
+  Vec<double, N> position_min;
+  Vec<double, N> position_max;
+  Vec<double, N> torque_max;       // |tau_k| <= torque_max(k)
+  Vec<double, N> static_friction;  // breakaway torque; 0 where the thesis gives none
+};
+
+template <typename A>
+concept ArmModel = requires(const A& arm, const typename A::JointVector& q) {
+  { A::kDof } -> std::convertible_to<int>;
+  { arm.dh_table() } -> std::convertible_to<DhTable<A::kDof>>;
+  { arm.forward_kinematics(q) } -> std::convertible_to<Pose>;
+  { arm.geometric_jacobian(q) } -> std::convertible_to<Mat<double, 6, A::kDof>>;
+  { arm.geometric_jacobian_derivative(q, q) } -> std::convertible_to<Mat<double, 6, A::kDof>>;
+  { arm.inertia(q) } -> std::convertible_to<typename A::JointMatrix>;
+  { arm.coriolis(q, q) } -> std::convertible_to<typename A::JointMatrix>;
+  { arm.gravity(q) } -> std::convertible_to<typename A::JointVector>;
+  { arm.potential_energy(q) } -> std::convertible_to<double>;
+  { arm.limits() } -> std::convertible_to<JointLimits<A::kDof>>;
+};
+
+}  // namespace antsm::model

@@ -1,0 +1,41 @@
+# Unit tests of the firmware, one file per firmware unit (DESIGN.md, tests/unit).
+set(antsm_unit_sources
+  test_skew.cpp
+  test_quaternion.cpp
+  test_ntsm_power.cpp
+  test_sign.cpp
+  test_low_pass_filter.cpp
+  test_filtered_differentiator.cpp
+  test_delay_line.cpp
+  test_rk4.cpp
+  test_cholesky.cpp
+  test_symmetric_eigen.cpp
+  test_pseudo_inverse.cpp
+  test_dh.cpp
+  test_analytic_jacobian.cpp
+  test_phantom_omni.cpp
+  test_two_link_planar.cpp
+  test_friction.cpp
+  test_joint_dynamics.cpp
+  test_task_space_dynamics.cpp
+  test_model_uncertainty.cpp
+  test_joint_pd.cpp
+)
+add_executable(antsm_unit_tests ${antsm_unit_sources})
+target_link_libraries(antsm_unit_tests PRIVATE antsm::firmware antsm_test_support antsm_warnings
+                      antsm_sanitizers)
+gtest_discover_tests(antsm_unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
+
+# Run-time proof of no allocation: the firmware twin built with EIGEN_RUNTIME_NO_MALLOC, and
+# a test that switches Eigen's guard off and counts global operator new calls.
+antsm_add_firmware_library(antsm_firmware_runtime_no_malloc RUNTIME_NO_MALLOC)
+add_executable(antsm_no_heap_runtime_test test_no_heap_runtime.cpp)
+target_link_libraries(antsm_no_heap_runtime_test PRIVATE antsm_firmware_runtime_no_malloc
+                      antsm_test_support antsm_warnings antsm_sanitizers)
+gtest_discover_tests(antsm_no_heap_runtime_test PROPERTIES LABELS "unit")
+
+# Link-level proof: no object of the firmware library references an allocator symbol.
+add_test(NAME firmware_references_no_allocator
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DARCHIVE=$<TARGET_FILE:antsm_firmware>
+                 -P "${PROJECT_SOURCE_DIR}/toolchain/cmake/check_no_heap_symbols.cmake")
+set_tests_properties(firmware_references_no_allocator PROPERTIES LABELS "unit")
