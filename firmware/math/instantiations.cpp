@@ -4,6 +4,7 @@
 #include "firmware/math/cholesky.hpp"
 #include "firmware/math/delay_line.hpp"
 #include "firmware/math/filtered_differentiator.hpp"
+#include "firmware/math/ldlt.hpp"
 #include "firmware/math/low_pass_filter.hpp"
 #include "firmware/math/ntsm_power.hpp"
 #include "firmware/math/pseudo_inverse.hpp"
@@ -17,6 +18,8 @@ namespace antsm::math {
 template class Cholesky<2>;
 template class Cholesky<3>;
 template class Cholesky<6>;
+template class Ldlt<2>;
+template class Ldlt<3>;
 template SymmetricEigenvalues<3> symmetric_eigenvalues<3>(const Mat<double, 3, 3>&);
 template SymmetricEigenvalues<6> symmetric_eigenvalues<6>(const Mat<double, 6, 6>&);
 template class LowPassFilter<double, 3>;

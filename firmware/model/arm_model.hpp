@@ -19,6 +19,15 @@ struct JointLimits {
   Vec<double, N> static_friction;  // breakaway torque; 0 where the thesis gives none
 };
 
+// M(q), C(q, qd) qd and G(q) of (3.25) evaluated together, sharing the trigonometry: what a
+// forward-dynamics step or a model-based control law needs once per evaluation.
+template <int N>
+struct DynamicsTerms {
+  Mat<double, N, N> inertia;
+  Vec<double, N> coriolis_qd;  // C(q, qd) qd
+  Vec<double, N> gravity;
+};
+
 template <typename A>
 concept ArmModel = requires(const A& arm, const typename A::JointVector& q) {
   { A::kDof } -> std::convertible_to<int>;
@@ -29,6 +38,7 @@ concept ArmModel = requires(const A& arm, const typename A::JointVector& q) {
   { arm.inertia(q) } -> std::convertible_to<typename A::JointMatrix>;
   { arm.coriolis(q, q) } -> std::convertible_to<typename A::JointMatrix>;
   { arm.gravity(q) } -> std::convertible_to<typename A::JointVector>;
+  { arm.dynamics(q, q) } -> std::convertible_to<DynamicsTerms<A::kDof>>;
   { arm.potential_energy(q) } -> std::convertible_to<double>;
   { arm.limits() } -> std::convertible_to<JointLimits<A::kDof>>;
 };

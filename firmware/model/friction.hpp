@@ -9,6 +9,7 @@
 // friction_torque() is the plain joint-space reading with gamma in N m.
 #pragma once
 
+#include "firmware/math/tanh.hpp"
 #include "firmware/math/types.hpp"
 
 #include <cmath>
@@ -27,9 +28,18 @@ struct FrictionCoefficients {
 // §5.4.1, §6.3: gamma = (3, 6, 1, 2, 4, 1).
 inline constexpr FrictionCoefficients kThesisFriction{3.0, 6.0, 1.0, 2.0, 4.0, 1.0};
 
+// tanh to an absolute 3e-16 (math/tanh.hpp): the torque is exact to rounding.
+// Terms with a zero weight are skipped (no tanh evaluated).
 inline double friction_torque(const FrictionCoefficients& c, double qd) {
-  return c.gamma1 * (std::tanh(c.gamma2 * qd) - std::tanh(c.gamma3 * qd)) +
-         c.gamma4 * std::tanh(c.gamma5 * qd) + c.gamma6 * qd;
+  using math::tanh_abs_accurate;
+  double tau = c.gamma6 * qd;
+  if (c.gamma1 != 0.0) {
+    tau += c.gamma1 * (tanh_abs_accurate(c.gamma2 * qd) - tanh_abs_accurate(c.gamma3 * qd));
+  }
+  if (c.gamma4 != 0.0) {
+    tau += c.gamma4 * tanh_abs_accurate(c.gamma5 * qd);
+  }
+  return tau;
 }
 
 // phi(qd) element-wise: the joint-space reading.

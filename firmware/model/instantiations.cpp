@@ -1,5 +1,6 @@
 // Explicit instantiations of the model templates for the two arms of the thesis, so the
 // firmware library holds the code the arm controller runs (see math/instantiations.cpp).
+#include "firmware/control/consensus_pd.hpp"
 #include "firmware/control/joint_pd.hpp"
 #include "firmware/model/analytic_jacobian.hpp"
 #include "firmware/model/dh.hpp"
@@ -49,4 +50,6 @@ template TaskSpaceDynamics<7, 3> task_space_dynamics<7, 3>(const Mat3&, const Ma
 namespace antsm::control {
 template class JointPd<model::PhantomOmni>;
 template class JointPd<model::TwoLinkPlanar>;
+template class ConsensusPd<model::PhantomOmni>;
+template class ConsensusPd<model::TwoLinkPlanar>;
 }  // namespace antsm::control

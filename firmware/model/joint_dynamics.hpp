@@ -5,23 +5,23 @@
 
 #include "firmware/model/arm_model.hpp"
 
-#include "firmware/math/cholesky.hpp"
+#include "firmware/math/ldlt.hpp"
 
 namespace antsm::model {
 
-// qdd = M^-1 (tau_net - C qd - G), M symmetric positive definite (Cholesky). A model whose
+// qdd = M^-1 (tau_net - C qd - G), M symmetric positive definite (LDL^T). A model whose
 // M is not positive definite at q (corrupt parameters) yields a zero acceleration and false.
 template <ArmModel A>
 bool forward_dynamics(const A& arm, const typename A::JointVector& q,
                       const typename A::JointVector& qd, const typename A::JointVector& tau_net,
                       typename A::JointVector& qdd) {
-  const math::Cholesky<A::kDof> chol(arm.inertia(q));
-  if (!chol.ok()) {
+  const DynamicsTerms<A::kDof> d = arm.dynamics(q, qd);
+  const math::Ldlt<A::kDof> ldlt(d.inertia);
+  if (!ldlt.ok()) {
     qdd.setZero();
     return false;
   }
-  const typename A::JointVector rhs = tau_net - arm.coriolis(q, qd) * qd - arm.gravity(q);
-  qdd = chol.template solve<1>(rhs);
+  qdd = ldlt.solve(tau_net - d.coriolis_qd - d.gravity);
   return true;
 }
 
@@ -40,7 +40,8 @@ template <ArmModel A>
 typename A::JointVector inverse_dynamics(const A& arm, const typename A::JointVector& q,
                                          const typename A::JointVector& qd,
                                          const typename A::JointVector& qdd) {
-  return arm.inertia(q) * qdd + arm.coriolis(q, qd) * qd + arm.gravity(q);
+  const DynamicsTerms<A::kDof> d = arm.dynamics(q, qd);
+  return d.inertia * qdd + d.coriolis_qd + d.gravity;
 }
 
 template <ArmModel A>

@@ -53,6 +53,13 @@ class ScaledArm {
     return scale_.coriolis * base_.coriolis(q, qd);
   }
   JointVector gravity(const JointVector& q) const { return scale_.gravity * base_.gravity(q); }
+  DynamicsTerms<kDof> dynamics(const JointVector& q, const JointVector& qd) const {
+    DynamicsTerms<kDof> t = base_.dynamics(q, qd);
+    t.inertia *= scale_.inertia;
+    t.coriolis_qd *= scale_.coriolis;
+    t.gravity *= scale_.gravity;
+    return t;
+  }
   double potential_energy(const JointVector& q) const {
     return scale_.gravity * base_.potential_energy(q);
   }

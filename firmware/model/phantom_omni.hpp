@@ -62,6 +62,10 @@ class PhantomOmni {
 
   JointVector gravity(const JointVector& q) const;
 
+  // inertia(q), coriolis(q, qd) qd and gravity(q) with shared trigonometry (4 sin/cos pairs
+  // instead of 14 calls): the form the plant and the controllers evaluate.
+  DynamicsTerms<3> dynamics(const JointVector& q, const JointVector& qd) const;
+
   // U(q) = g (theta5 s2 + theta6 s23), whose gradient is gravity().
   double potential_energy(const JointVector& q) const;
 

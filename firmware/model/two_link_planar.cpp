@@ -78,6 +78,10 @@ TwoLinkPlanar::JointVector TwoLinkPlanar::gravity(const JointVector& q) const {
           p_.m2 * p_.lc2 * p_.g * c12};
 }
 
+DynamicsTerms<2> TwoLinkPlanar::dynamics(const JointVector& q, const JointVector& qd) const {
+  return {inertia(q), coriolis(q, qd) * qd, gravity(q)};
+}
+
 double TwoLinkPlanar::potential_energy(const JointVector& q) const {
   return (p_.m1 * p_.lc1 + p_.m2 * p_.l1) * p_.g * std::sin(q(0)) +
          p_.m2 * p_.lc2 * p_.g * std::sin(q(0) + q(1));

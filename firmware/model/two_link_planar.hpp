@@ -48,6 +48,8 @@ class TwoLinkPlanar {
   // C of §3.3.3; it equals the Christoffel form (unit-tested), so dM/dt - 2C is skew.
   JointMatrix coriolis(const JointVector& q, const JointVector& qd) const;
   JointVector gravity(const JointVector& q) const;
+  // inertia, coriolis * qd and gravity together.
+  DynamicsTerms<2> dynamics(const JointVector& q, const JointVector& qd) const;
   // U = (m1 lc1 + m2 l1) g s1 + m2 lc2 g s12, whose gradient is gravity().
   double potential_energy(const JointVector& q) const;
 

@@ -4,6 +4,7 @@ set(antsm_unit_sources
   test_quaternion.cpp
   test_ntsm_power.cpp
   test_sign.cpp
+  test_tanh.cpp
   test_low_pass_filter.cpp
   test_filtered_differentiator.cpp
   test_delay_line.cpp

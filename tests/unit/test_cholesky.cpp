@@ -1,4 +1,5 @@
 #include "firmware/math/cholesky.hpp"
+#include "firmware/math/ldlt.hpp"
 
 #include "tests/support/numeric.hpp"
 
@@ -53,6 +54,23 @@ TEST(Cholesky, RejectsNonPositiveDefiniteAndNonFinite) {
   Mat<double, 2, 2> b;
   b << 1.0, 2.0, 2.0, 1.0;  // symmetric, indefinite
   EXPECT_FALSE(Cholesky<2>(b).ok());
+}
+
+TEST(Ldlt, SolveMatchesCholesky) {
+  test::Sampler s(93);
+  for (int k = 0; k < 100; ++k) {
+    const auto a = random_spd<3>(s);
+    const Vec3 b = s.uniform<3>(-1.0, 1.0);
+    const Ldlt<3> l(a);
+    ASSERT_TRUE(l.ok());
+    EXPECT_LT((a * l.solve(b) - b).norm(), 1e-12);
+    EXPECT_LT((l.solve(b) - Cholesky<3>(a).solve<1>(b)).norm(), 1e-12);
+  }
+  Mat3 bad = Mat3::Identity();
+  bad(1, 1) = -2.0;
+  EXPECT_FALSE(Ldlt<3>(bad).ok());
+  bad(1, 1) = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(Ldlt<3>(bad).ok());
 }
 
 }  // namespace

@@ -11,7 +11,7 @@ TEST(Friction, Equation327ByHand) {
   const FrictionCoefficients c = kThesisFriction;  // (3, 6, 1, 2, 4, 1)
   const double v = 0.25;
   const double expected = 3.0 * (std::tanh(1.5) - std::tanh(0.25)) + 2.0 * std::tanh(1.0) + 0.25;
-  EXPECT_NEAR(friction_torque(c, v), expected, 1e-15);
+  EXPECT_NEAR(friction_torque(c, v), expected, 2e-15);
   EXPECT_EQ(friction_torque(c, 0.0), 0.0);
 }
 

@@ -103,6 +103,19 @@ TEST(PhantomOmni, PrintedCoriolisFailsSkewSymmetry) {
   EXPECT_LT((omni.coriolis(q_eq, qd) - omni.coriolis_as_printed(q_eq, qd)).norm(), 1e-15);
 }
 
+TEST(PhantomOmni, CombinedDynamicsTermsEqualTheSeparateOnes) {
+  const PhantomOmni omni;
+  test::Sampler s(47);
+  for (int k = 0; k < 100; ++k) {
+    const Vec3 q = s.uniform<3>(-3.0, 3.0);
+    const Vec3 qd = s.uniform<3>(-3.0, 3.0);
+    const DynamicsTerms<3> t = omni.dynamics(q, qd);
+    EXPECT_LT((t.inertia - omni.inertia(q)).norm(), 1e-15);
+    EXPECT_LT((t.coriolis_qd - omni.coriolis(q, qd) * qd).norm(), 1e-14);
+    EXPECT_LT((t.gravity - omni.gravity(q)).norm(), 1e-15);
+  }
+}
+
 TEST(PhantomOmni, GravityIsTheGradientOfThePotential) {
   const PhantomOmni omni;
   test::Sampler s(45);
