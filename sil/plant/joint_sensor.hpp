@@ -1,0 +1,50 @@
+// What the controller measures of a joint: the encoder angle with additive Gaussian noise
+// and quantisation to the encoder resolution (configurable; both off by default).
+#pragma once
+
+#include "firmware/math/types.hpp"
+#include "sil/common/random.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+namespace antsm::sil {
+
+template <int N>
+struct SensorSpec {
+  double counts_per_rev = 0.0;                        // 0: no quantisation
+  Vec<double, N> noise_std = Vec<double, N>::Zero();  // rad
+};
+
+template <int N>
+class JointSensor {
+ public:
+  JointSensor(const SensorSpec<N>& spec, std::uint64_t seed)
+      : spec_(spec),
+        rng_(seed),
+        resolution_(spec.counts_per_rev > 0.0 ? 2.0 * std::numbers::pi / spec.counts_per_rev
+                                              : 0.0) {}
+
+  Vec<double, N> measure(const Vec<double, N>& q) {
+    Vec<double, N> m = q;
+    for (int k = 0; k < N; ++k) {
+      if (spec_.noise_std(k) > 0.0) {
+        m(k) += spec_.noise_std(k) * rng_.normal();
+      }
+      if (resolution_ > 0.0) {
+        m(k) = resolution_ * std::round(m(k) / resolution_);
+      }
+    }
+    return m;
+  }
+
+  double resolution() const { return resolution_; }
+
+ private:
+  SensorSpec<N> spec_;
+  Random rng_;
+  double resolution_;
+};
+
+}  // namespace antsm::sil
