@@ -16,7 +16,9 @@ case "${1:-}" in
   tidy)
     build="${2:?usage: lint.sh tidy BUILD_DIR}"
     [[ -f "$build/compile_commands.json" ]] || { echo "lint: no $build/compile_commands.json (configure first)" >&2; exit 2; }
-    run-clang-tidy -p "$build" -j "$(nproc)" -quiet "$root/(firmware|hal|sil)/.*\.cpp\$" \
+    # GCC-only warning flags in the compile database are not clang errors.
+    run-clang-tidy -p "$build" -j "$(nproc)" -quiet -extra-arg=-Wno-unknown-warning-option \
+      "$root/(firmware|hal|sil)/.*\.cpp\$" \
       > "$build/clang-tidy.log" 2>&1 || true
     if grep -qE "(warning|error):" "$build/clang-tidy.log"; then
       grep -E -A3 "(warning|error):" "$build/clang-tidy.log" | head -200

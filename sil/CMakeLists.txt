@@ -1,14 +1,31 @@
-# Host-only software-in-the-loop harness: plant physics, reports and the tools.
+# Host-only software-in-the-loop harness: plant physics, network impairment, scenarios,
+# the simulation, reports and the antsm tool.
 find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(antsm_sil STATIC
+  net/delay_model.cpp
+  net/gilbert_elliott.cpp
+  net/graph.cpp
   report/atomic_file.cpp
   report/csv_table.cpp
+  report/metrics.cpp
   report/plotter.cpp
+  report/run_report.cpp
+  scenario/expression.cpp
+  scenario/scenario_loader.cpp
+  scenario/toml_reader.cpp
+  sim/leader.cpp
+  sim/simulation.cpp
+  tool/progress.cpp
+  tool/sweep.cpp
 )
 target_include_directories(antsm_sil PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(antsm_sil PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(antsm_sil PUBLIC antsm::firmware antsm::hal PRIVATE antsm_warnings antsm_sanitizers)
+target_link_libraries(antsm_sil PUBLIC antsm::firmware antsm::hal tomlplusplus::tomlplusplus
+                      Threads::Threads PRIVATE antsm_warnings antsm_sanitizers)
 
-add_executable(antsm-pd-demo tool/pd_demo.cpp)
-target_link_libraries(antsm-pd-demo PRIVATE antsm_sil CLI11::CLI11 antsm_warnings antsm_sanitizers)
+add_executable(antsm tool/antsm.cpp)
+target_compile_definitions(antsm PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(antsm PRIVATE antsm_sil CLI11::CLI11 antsm_warnings antsm_sanitizers)

@@ -6,6 +6,8 @@ target_include_directories(antsm_test_support INTERFACE "${PROJECT_SOURCE_DIR}")
 target_link_libraries(antsm_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 add_subdirectory(unit)
+add_subdirectory(component)
+add_subdirectory(scenarios)
 
 # Benchmarks: built with the tests so they never rot; ctest runs each once, briefly, as a
 # smoke test (label bench). Figures for BENCHMARKS.md come from `make bench`.
@@ -15,6 +17,11 @@ target_link_libraries(antsm_bench_models PRIVATE antsm::firmware benchmark::benc
 target_include_directories(antsm_bench_models PRIVATE "${PROJECT_SOURCE_DIR}")
 add_test(NAME bench_models_smoke COMMAND antsm_bench_models --benchmark_min_time=0.001)
 set_tests_properties(bench_models_smoke PROPERTIES LABELS "bench")
+add_executable(antsm_bench_sil bench/bench_sil.cpp)
+target_link_libraries(antsm_bench_sil PRIVATE antsm_sil benchmark::benchmark antsm_warnings)
+add_test(NAME bench_sil_smoke COMMAND antsm_bench_sil --benchmark_min_time=0.001
+         --benchmark_filter=BM_SilOmniGroup/arms:1/physics_hz:1000)
+set_tests_properties(bench_sil_smoke PROPERTIES LABELS "bench")
 
 # House rules of DESIGN.md that a compiler does not check.
 add_test(NAME firmware_layering COMMAND "${PROJECT_SOURCE_DIR}/scripts/check_layers.sh" "${PROJECT_SOURCE_DIR}")

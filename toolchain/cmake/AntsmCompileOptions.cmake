@@ -10,7 +10,10 @@ target_compile_options(antsm_warnings INTERFACE
   -Wall -Wextra -Wpedantic
   -Wconversion -Wsign-conversion -Wdouble-promotion -Wshadow
   -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wimplicit-fallthrough
-  -Werror)
+  -Werror
+  # GCC 12 reports impossible -Wrestrict overlaps inside libstdc++'s string concatenation at
+  # -O3 (GCC PR 105329, fixed in 13); the check stays on for every other compiler.
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
 add_library(antsm_sanitizers INTERFACE)
 if(ANTSM_SANITIZERS)

@@ -1,0 +1,27 @@
+// Everything a run leaves in its output folder, each file written atomically:
+//   timeseries.csv  time series (time, joints, task-space positions, errors, torques,
+//                   per-link equivalent delays and loss flags)
+//   summary.json    scenario, run figures, per-agent metrics, per-link network figures
+//   report.md       the page a person reads first: set-up, results, the thesis's numbers
+//   *.png           tracking, errors, torques and network plots (matplotlib)
+#pragma once
+
+#include "sil/sim/simulation.hpp"
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+namespace antsm::sil {
+
+// Flat view of the summary ("agents.F1.error.mean" -> value) used by reports, sweeps and
+// the thesis reference columns.
+std::map<std::string, double> summary_values(const Scenario& sc, const RunResult& r);
+
+std::string summary_json(const Scenario& sc, const RunResult& r);
+std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_plots);
+
+// Writes all outputs into dir (created if needed). Plots only when plots is true.
+void write_run_outputs(const Simulation& sim, const std::filesystem::path& dir, bool plots);
+
+}  // namespace antsm::sil

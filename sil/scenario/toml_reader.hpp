@@ -1,0 +1,98 @@
+// Strict reading of scenario TOML: every value is checked for type and range as it is read,
+// and finish() rejects keys nobody read. Every error names the file, the line, the dotted
+// key, the value found and what was expected, e.g.
+//   sil/scenarios/x.toml:14: network.delay.mean_s = -0.1 is out of range: expected
+//   0 <= mean_s <= 10 (s)
+// Numbers may be written as TOML numbers or as constant expressions in strings ("pi/40").
+#pragma once
+
+#include "sil/scenario/expression.hpp"
+
+#include <toml++/toml.h>
+
+#include <cstdint>
+#include <initializer_list>
+#include <map>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace antsm::sil {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Range {
+  double lo = 0.0;
+  double hi = 0.0;
+  const char* unit = "";
+};
+
+class TableReader {
+ public:
+  TableReader(const toml::table& table, std::string prefix, std::string file);
+
+  bool has(std::string_view key) const;
+  // Declares optional keys that were not read because they are absent, so the list of
+  // allowed keys in an "unknown key" error is complete.
+  void known(std::initializer_list<std::string_view> keys);
+
+  double number(std::string_view key, Range r);
+  double number_or(std::string_view key, double fallback, Range r);
+  std::int64_t integer(std::string_view key, std::int64_t lo, std::int64_t hi);
+  std::int64_t integer_or(std::string_view key, std::int64_t fallback, std::int64_t lo,
+                          std::int64_t hi);
+  bool boolean_or(std::string_view key, bool fallback);
+  std::string string(std::string_view key);
+  std::string string_or(std::string_view key, std::string fallback);
+  std::string choice(std::string_view key, std::initializer_list<std::string_view> options);
+  std::string choice_or(std::string_view key, std::string fallback,
+                        std::initializer_list<std::string_view> options);
+  // A list of numbers; size 0 accepts any length.
+  std::vector<double> numbers(std::string_view key, std::size_t size, Range r);
+  std::vector<double> numbers_or(std::string_view key, std::vector<double> fallback,
+                                 std::size_t size, Range r);
+  std::vector<std::vector<double>> matrix(std::string_view key, Range r);
+  // A list of expressions of t (strings or numbers); size 0 accepts any length.
+  std::vector<Expression> expressions(std::string_view key, std::size_t size,
+                                      const std::map<std::string, double>& constants);
+  // The numeric constants of a table (name = number or constant expression).
+  std::map<std::string, double> constants();
+
+  TableReader table(std::string_view key);
+  std::optional<TableReader> optional_table(std::string_view key);
+  std::vector<TableReader> tables(std::string_view key);  // array of tables
+
+  // Rejects every key of this table that was not read.
+  void finish() const;
+
+  [[noreturn]] void fail(std::string_view key, const std::string& what) const;
+  std::string path(std::string_view key) const;
+  const std::string& file() const { return file_; }
+
+ private:
+  const toml::node* get(std::string_view key);
+  const toml::node& require(std::string_view key);
+  double to_number(std::string_view key, const toml::node& n, Range r,
+                   const std::string& shown_key) const;
+  std::string location(const toml::node* n) const;
+
+  const toml::table* table_;
+  std::string prefix_;
+  std::string file_;
+  std::set<std::string, std::less<>> used_;
+};
+
+// Loads and parses a TOML file; throws ScenarioError with the parser's line and column.
+toml::table load_toml(const std::string& path);
+
+// Applies "dotted.key=value" (numeric path segments index arrays, value parsed as a TOML
+// value or else taken as a string). Throws ScenarioError naming the key.
+void apply_override(toml::table& root, const std::string& assignment);
+
+}  // namespace antsm::sil

@@ -1,0 +1,241 @@
+// A follower agent of the SIL: the simulated arm (plant, sensor, disturbance) and the
+// firmware control law, fed each period with the latest neighbour states its receivers hold.
+// The control law is called directly here; the CAN-node wiring runs the same law inside the
+// arm-controller firmware.
+#pragma once
+
+#include "firmware/control/agent_state.hpp"
+#include "firmware/control/consensus_pd.hpp"
+#include "firmware/control/joint_pd.hpp"
+#include "firmware/math/filtered_differentiator.hpp"
+#include "firmware/model/analytic_jacobian.hpp"
+#include "sil/common/random.hpp"
+#include "sil/net/channel.hpp"
+#include "sil/plant/arm_plant.hpp"
+#include "sil/plant/disturbance.hpp"
+#include "sil/plant/joint_sensor.hpp"
+#include "sil/scenario/scenario.hpp"
+#include "sil/sim/leader.hpp"
+
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace antsm::sil {
+
+using Receiver = HoldLastReceiver<control::AgentState>;
+
+struct InLink {
+  int from = -1;  // follower index, -1 for the leader
+  double weight = 0.0;
+  Receiver receiver;
+};
+
+// What the simulation needs of an agent, independent of the arm model.
+class FollowerBase {
+ public:
+  FollowerBase() = default;
+  FollowerBase(const FollowerBase&) = delete;
+  FollowerBase& operator=(const FollowerBase&) = delete;
+  FollowerBase(FollowerBase&&) = delete;
+  FollowerBase& operator=(FollowerBase&&) = delete;
+  virtual ~FollowerBase() = default;
+
+  virtual int dof() const = 0;
+  // Measures, runs the control law with the receivers' contents and holds the torque.
+  virtual void control(TimeNs now, const LeaderTrajectory& leader) = 0;
+  virtual bool advance(double t_s, double dt_s) = 0;
+  // The state this agent publishes (as measured, i.e. what its neighbours can know).
+  virtual const control::AgentState& published() const = 0;
+  // The true end-effector position, for the tracking metrics.
+  virtual Vec3 true_position() const = 0;
+  // Joint angles, commanded and applied torques (first dof() entries valid).
+  virtual Vec3 joint_angles() const = 0;
+  virtual Vec3 commanded_torque() const = 0;
+  virtual Vec3 applied_torque() const = 0;
+  virtual bool saturated() const = 0;
+  virtual bool rejected() const = 0;
+
+  std::vector<InLink>& links() { return links_; }
+  const std::vector<InLink>& links() const { return links_; }
+
+ private:
+  std::vector<InLink> links_;
+};
+
+template <model::ArmModel A>
+class Follower final : public FollowerBase {
+ public:
+  static constexpr int kDof = A::kDof;
+  using JointVector = typename A::JointVector;
+
+  Follower(const Scenario& sc, const ArmSpec& arm, std::uint64_t seed)
+      : plant_(plant_config(sc, arm)),
+        sensor_(sensor_spec(arm), stream_seed(seed, 1)),
+        disturbance_(disturbance_spec(arm), stream_seed(seed, 2), sc.control_period_s),
+        human_force_(arm.human_force),
+        period_s_(sc.control_period_s) {
+    const A nominal{};
+    if (sc.controller.kind == ControllerKind::kJointPd) {
+      typename control::JointPd<A>::Gains g;
+      for (int k = 0; k < kDof; ++k) {
+        g.kp(k) = sc.controller.kp[static_cast<std::size_t>(k)];
+        g.kd(k) = sc.controller.kd[static_cast<std::size_t>(k)];
+      }
+      g.gravity_compensation = sc.controller.gravity_compensation;
+      law_.template emplace<control::JointPd<A>>(nominal, g);
+    } else {
+      typename control::ConsensusPd<A>::Gains g;
+      g.kp = Vec3(sc.controller.kp[0], sc.controller.kp[1], sc.controller.kp[2]);
+      g.kd = Vec3(sc.controller.kd[0], sc.controller.kd[1], sc.controller.kd[2]);
+      law_.template emplace<control::ConsensusPd<A>>(nominal, g);
+    }
+    if (arm.differentiate_velocity) {
+      differentiator_ = math::FilteredDifferentiator<double, kDof>::make(arm.velocity_filter_tau_s,
+                                                                         sc.control_period_s);
+    }
+    publish(plant_.q(), plant_.qd());
+  }
+
+  int dof() const override { return kDof; }
+
+  void control(TimeNs now, const LeaderTrajectory& leader) override {
+    const JointVector q = sensor_.measure(plant_.q());
+    JointVector qd = plant_.qd();
+    if (differentiator_) {
+      differentiator_->step(q);
+      qd = differentiator_->velocity();
+    }
+    publish(q, qd);
+    saturated_ = false;
+    rejected_ = false;
+    if (auto* pd = std::get_if<control::JointPd<A>>(&law_)) {
+      Vec3 q_ref;
+      Vec3 qd_ref;
+      leader.joints(to_seconds(now), q_ref, qd_ref);
+      const auto st =
+          pd->step(q, qd, JointVector(q_ref.head<kDof>()), JointVector(qd_ref.head<kDof>()), tau_);
+      note(st);
+    } else if (auto* cpd = std::get_if<control::ConsensusPd<A>>(&law_)) {
+      const auto out = cpd->step(input(now, q, qd));
+      tau_ = out.tau;
+      note(out.status);
+    }
+  }
+
+  bool advance(double t_s, double dt_s) override {
+    plant_.set_disturbance(disturbance_.sample(t_s));
+    if (human_force_.size() == 3) {
+      plant_.set_external_force(
+          Vec3(human_force_[0](t_s), human_force_[1](t_s), human_force_[2](t_s)));
+    }
+    return plant_.advance(tau_, dt_s);
+  }
+
+  const control::AgentState& published() const override { return state_; }
+  Vec3 true_position() const override {
+    return plant_.true_model().forward_kinematics(plant_.q()).p;
+  }
+  Vec3 joint_angles() const override { return pad(plant_.q()); }
+  Vec3 commanded_torque() const override { return pad(tau_); }
+  Vec3 applied_torque() const override { return pad(plant_.applied_torque()); }
+  bool saturated() const override { return saturated_; }
+  bool rejected() const override { return rejected_; }
+
+ private:
+  static typename ArmPlant<A>::Config plant_config(const Scenario& sc, const ArmSpec& a) {
+    typename ArmPlant<A>::Config c;
+    c.true_scale = a.true_scale;
+    c.friction = a.friction;
+    c.friction_mapping = a.friction_mapping;
+    for (std::size_t k = 0; k < a.stiction.size() && k < static_cast<std::size_t>(kDof); ++k) {
+      c.stiction[k] = a.stiction[k];
+    }
+    c.hard_stops = a.hard_stops;
+    c.environment = a.environment;
+    c.physics_step_s = sc.physics_step_s;
+    for (int k = 0; k < kDof; ++k) {
+      c.q0(k) = a.q0[static_cast<std::size_t>(k)];
+      c.qd0(k) = a.qd0[static_cast<std::size_t>(k)];
+    }
+    return c;
+  }
+  static SensorSpec<kDof> sensor_spec(const ArmSpec& a) {
+    SensorSpec<kDof> s;
+    s.counts_per_rev = a.encoder_counts_per_rev;
+    for (int k = 0; k < kDof; ++k) {
+      s.noise_std(k) = a.noise_std[static_cast<std::size_t>(k)];
+    }
+    return s;
+  }
+  static DisturbanceSpec<kDof> disturbance_spec(const ArmSpec& a) {
+    DisturbanceSpec<kDof> d;
+    d.kind = a.disturbance;
+    for (int k = 0; k < kDof; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      d.amplitude(k) = uk < a.disturbance_amplitude.size() ? a.disturbance_amplitude[uk] : 0.0;
+      d.phase(k) = uk < a.disturbance_phase.size() ? a.disturbance_phase[uk] : 0.0;
+    }
+    d.frequency_hz = a.disturbance_frequency_hz;
+    d.bandwidth_hz = a.disturbance_bandwidth_hz;
+    return d;
+  }
+  static Vec3 pad(const JointVector& v) {
+    Vec3 out = Vec3::Zero();
+    out.head<kDof>() = v;
+    return out;
+  }
+
+  void note(control::StepStatus st) {
+    saturated_ = st == control::StepStatus::kSaturated;
+    rejected_ = st == control::StepStatus::kRejectedNonFinite;
+  }
+
+  void publish(const JointVector& q, const JointVector& qd) {
+    const A arm{};
+    const model::Pose x = arm.forward_kinematics(q);
+    const auto ja = model::analytic_jacobian<kDof>(arm.geometric_jacobian(q), x.xi);
+    const Vec7 rate = ja * qd;
+    state_.pose_accel = (rate - state_.pose_rate) / period_s_;  // unfiltered backward difference
+    state_.pose = x.stacked();
+    state_.pose_rate = rate;
+  }
+
+  control::FollowerInput<kDof> input(TimeNs now, const JointVector& q,
+                                     const JointVector& qd) const {
+    control::FollowerInput<kDof> in;
+    in.now = now;
+    in.q = q;
+    in.qd = qd;
+    for (const InLink& l : links()) {
+      control::NeighbourSample s;
+      s.weight = l.weight;
+      s.valid = l.receiver.has_value();
+      if (s.valid) {
+        s.state = l.receiver.latest().payload;
+        s.sent = l.receiver.latest().sent;
+      }
+      if (l.from < 0) {
+        in.leader = s;
+      } else if (in.neighbour_count < control::kMaxNeighbours) {
+        in.neighbours[static_cast<std::size_t>(in.neighbour_count++)] = s;
+      }
+    }
+    return in;
+  }
+
+  ArmPlant<A> plant_;
+  JointSensor<kDof> sensor_;
+  Disturbance<kDof> disturbance_;
+  std::vector<Expression> human_force_;
+  std::optional<math::FilteredDifferentiator<double, kDof>> differentiator_;
+  std::variant<std::monostate, control::JointPd<A>, control::ConsensusPd<A>> law_;
+  control::AgentState state_{};
+  JointVector tau_ = JointVector::Zero();
+  double period_s_;
+  bool saturated_ = false;
+  bool rejected_ = false;
+};
+
+}  // namespace antsm::sil

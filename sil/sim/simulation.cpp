@@ -1,0 +1,253 @@
+#include "sil/sim/simulation.hpp"
+
+#include "firmware/model/phantom_omni.hpp"
+#include "firmware/model/two_link_planar.hpp"
+#include "sil/scenario/toml_reader.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace antsm::sil {
+
+struct Simulation::Link {
+  int from;  // -1: leader
+  int to;
+  Channel<control::AgentState> channel;
+  Receiver* receiver;
+  bool last_lost = false;
+  double max_age_s = 0.0;
+};
+
+namespace {
+
+std::size_t channel_capacity(const Scenario& sc) {
+  // Packets in flight at once: the longest delay over the packet period, with margin.
+  const double n = sc.network.delay.max_delay_s() / sc.network.packet_period_s;
+  return static_cast<std::size_t>(std::ceil(n)) + 8U;
+}
+
+std::unique_ptr<FollowerBase> make_follower(const Scenario& sc, const ArmSpec& a,
+                                            std::uint64_t seed) {
+  if (a.model == ArmKind::kOmni) {
+    return std::make_unique<Follower<model::PhantomOmni>>(sc, a, seed);
+  }
+  return std::make_unique<Follower<model::TwoLinkPlanar>>(sc, a, seed);
+}
+
+}  // namespace
+
+Simulation::Simulation(Scenario scenario)
+    : sc_(std::move(scenario)),
+      graph_(sc_.network.adjacency, sc_.network.leader_weights, "network"),
+      leader_(sc_.leader),
+      table_({}, 0) {
+  for (std::size_t i = 0; i < sc_.arms.size(); ++i) {
+    agents_.push_back(make_follower(sc_, sc_.arms[i], stream_seed(sc_.seed, 100 + i)));
+  }
+  build_links();
+  build_columns();
+  errors_.resize(agents_.size());
+  const auto window =
+      static_cast<std::size_t>((sc_.metrics_to_s - sc_.metrics_from_s) / sc_.control_period_s) + 2;
+  for (auto& e : errors_) {
+    e.reserve(window);
+  }
+  result_.graph = graph_.report();
+  result_.agents.resize(agents_.size());
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::build_links() {
+  const int n = graph_.followers();
+  const std::size_t capacity = channel_capacity(sc_);
+  std::uint64_t stream = 1000;
+  for (int i = 0; i < n; ++i) {
+    auto& in = agents_[static_cast<std::size_t>(i)]->links();
+    int count = 0;
+    for (int j = -1; j < n; ++j) {
+      const double w = j < 0 ? graph_.b(i) : graph_.a(i, j);
+      if (w > 0.0) {
+        in.push_back(InLink{j, w, Receiver{}});
+        if (j >= 0) {
+          ++count;
+        }
+      }
+    }
+    if (count > control::kMaxNeighbours) {
+      throw ScenarioError(sc_.file + ": follower " + sc_.arms[static_cast<std::size_t>(i)].name +
+                          " has " + std::to_string(count) +
+                          " neighbours; the firmware supports at most " +
+                          std::to_string(control::kMaxNeighbours));
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    for (auto& l : agents_[static_cast<std::size_t>(i)]->links()) {
+      links_.push_back(std::make_unique<Link>(
+          Link{l.from, i,
+               Channel<control::AgentState>(sc_.network.delay, sc_.network.loss,
+                                            stream_seed(sc_.seed, stream++), capacity),
+               &l.receiver, false, 0.0}));
+    }
+  }
+}
+
+void Simulation::build_columns() {
+  std::vector<std::string> cols{"t_s", "L_x", "L_y", "L_z"};
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    const std::string p = sc_.arms[i].name + "_";
+    const int n = agents_[i]->dof();
+    for (int k = 1; k <= n; ++k) {
+      cols.push_back(p + "q" + std::to_string(k));
+    }
+    for (const char* c : {"x", "y", "z"}) {
+      cols.push_back(p + c);
+    }
+    cols.push_back(p + "e");
+    for (int k = 1; k <= n; ++k) {
+      cols.push_back(p + "tau" + std::to_string(k));
+    }
+  }
+  for (const auto& l : links_) {
+    const std::string name =
+        (l->from < 0 ? std::string("L") : sc_.arms[static_cast<std::size_t>(l->from)].name) +
+        "_to_" + sc_.arms[static_cast<std::size_t>(l->to)].name;
+    cols.push_back(name + "_age_ms");
+    cols.push_back(name + "_lost");
+  }
+  const auto rows = static_cast<std::size_t>(sc_.duration_s / sc_.record_period_s) + 2;
+  table_ = CsvTable(std::move(cols), rows);
+  row_.assign(table_.column_count(), 0.0);
+}
+
+void Simulation::record(double t, const control::AgentState& l) {
+  std::size_t c = 0;
+  row_[c++] = t;
+  for (int k = 0; k < 3; ++k) {
+    row_[c++] = l.pose(k);
+  }
+  for (const auto& a : agents_) {
+    const Vec3 q = a->joint_angles();
+    for (int k = 0; k < a->dof(); ++k) {
+      row_[c++] = q(k);
+    }
+    const Vec3 p = a->true_position();
+    for (int k = 0; k < 3; ++k) {
+      row_[c++] = p(k);
+    }
+    row_[c++] = (p - l.position()).norm();
+    const Vec3 tau = a->applied_torque();
+    for (int k = 0; k < a->dof(); ++k) {
+      row_[c++] = tau(k);
+    }
+  }
+  const auto now = static_cast<TimeNs>(std::llround(t * 1e9));
+  for (const auto& lk : links_) {
+    row_[c++] = lk->receiver->has_value() ? 1e3 * to_seconds(lk->receiver->age(now)) : std::nan("");
+    row_[c++] = lk->last_lost ? 1.0 : 0.0;
+  }
+  table_.append(row_);
+}
+
+void Simulation::accumulate(double t, const control::AgentState& leader) {
+  const Vec3 p0 = leader.position();
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    auto& a = *agents_[i];
+    auto& r = result_.agents[i];
+    const double e = (a.true_position() - p0).norm();
+    if (t >= sc_.metrics_from_s - 1e-12 && t <= sc_.metrics_to_s + 1e-12) {
+      errors_[i].push_back(e);
+    }
+    r.final_error = e;
+    r.max_abs_torque = r.max_abs_torque.cwiseMax(a.applied_torque().cwiseAbs());
+    r.saturated_fraction += a.saturated() ? 1.0 : 0.0;
+    r.rejected_steps += a.rejected() ? 1U : 0U;
+  }
+}
+
+// Steps 1-4 of a control period (see simulation.hpp); the plants advance in run().
+void Simulation::exchange_and_control(TimeNs now, bool send, bool rec) {
+  const double t = to_seconds(now);
+  for (auto& link : links_) {
+    Link& l = *link;
+    l.channel.deliver(now, *l.receiver);
+    if (l.receiver->has_value()) {
+      l.max_age_s = std::max(l.max_age_s, to_seconds(l.receiver->age(now)));
+    }
+  }
+  for (auto& a : agents_) {
+    a->control(now, leader_);
+  }
+  const control::AgentState leader_state = leader_.at(t);
+  if (send) {
+    for (auto& l : links_) {
+      const control::AgentState& s =
+          l->from < 0 ? leader_state : agents_[static_cast<std::size_t>(l->from)]->published();
+      l->last_lost = l->channel.send(now, s) != SendResult::kQueued;
+    }
+  }
+  accumulate(t, leader_state);
+  if (rec) {
+    record(t, leader_state);
+  }
+}
+
+void Simulation::run(const std::function<void(double)>& progress) {
+  const auto period_ns = static_cast<TimeNs>(std::llround(sc_.control_period_s * 1e9));
+  const auto steps =
+      static_cast<std::uint64_t>(std::llround(sc_.duration_s / sc_.control_period_s));
+  const auto packet_every =
+      static_cast<std::uint64_t>(std::llround(sc_.network.packet_period_s / sc_.control_period_s));
+  const auto record_every = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(sc_.record_period_s / sc_.control_period_s)));
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_report = wall0;
+  for (std::uint64_t k = 0;; ++k) {
+    const TimeNs now = static_cast<TimeNs>(k) * period_ns;
+    exchange_and_control(now, k % packet_every == 0, k % record_every == 0);
+    if (k == steps) {
+      break;
+    }
+    for (std::size_t i = 0; i < agents_.size(); ++i) {
+      if (!agents_[i]->advance(to_seconds(now), sc_.control_period_s)) {
+        result_.agents[i].diverged = true;
+      }
+    }
+    if (progress && (k & 0xFFU) == 0) {
+      const auto wall = std::chrono::steady_clock::now();
+      if (wall - last_report > std::chrono::milliseconds(50)) {
+        last_report = wall;
+        progress(static_cast<double>(k) / static_cast<double>(steps));
+      }
+    }
+  }
+  result_.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  result_.control_steps = steps + 1;
+  result_.simulated_s = sc_.duration_s;
+  finish();
+  if (progress) {
+    progress(1.0);
+  }
+}
+
+void Simulation::finish() {
+  for (const auto& l : links_) {
+    LinkResult lr;
+    lr.from = l->from < 0 ? "leader" : sc_.arms[static_cast<std::size_t>(l->from)].name;
+    lr.to = sc_.arms[static_cast<std::size_t>(l->to)].name;
+    lr.weight = l->from < 0 ? graph_.b(l->to) : graph_.a(l->to, l->from);
+    lr.stats = l->channel.stats();
+    lr.stale = l->receiver->stale();
+    lr.max_age_s = l->max_age_s;
+    result_.links.push_back(lr);
+  }
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    auto& r = result_.agents[i];
+    r.name = sc_.arms[i].name;
+    r.model = name_of(sc_.arms[i].model);
+    r.error = box_stats(errors_[i]);
+    r.saturated_fraction /= static_cast<double>(result_.control_steps);
+  }
+}
+
+}  // namespace antsm::sil

@@ -1,0 +1,94 @@
+// Lockstep SIL run of a scenario: the simulation owns virtual time (integer nanoseconds),
+// so a run is a pure function of the scenario and its seed, bit for bit.
+//
+// One control period k, t_k = k T:
+//   1. every channel delivers the packets due by t_k to its receiver;
+//   2. every follower measures its arm and runs its control law (torque held for the period);
+//   3. on packet periods the leader and every follower publish their state at t_k into their
+//      outgoing channels (delay and Gilbert-Elliott loss decided per packet);
+//   4. the time series is recorded;
+//   5. every plant integrates over [t_k, t_k + T] with its held torque.
+// A packet sent at t_k with delay d is therefore usable from the first period >= t_k + d.
+#pragma once
+
+#include "sil/net/channel.hpp"
+#include "sil/net/graph.hpp"
+#include "sil/report/csv_table.hpp"
+#include "sil/report/metrics.hpp"
+#include "sil/scenario/scenario.hpp"
+#include "sil/sim/follower.hpp"
+#include "sil/sim/leader.hpp"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace antsm::sil {
+
+struct AgentResult {
+  std::string name;
+  std::string model;
+  BoxStats error;  // ||p_i - p_0|| over the metrics window, m
+  double final_error = 0.0;
+  Vec3 max_abs_torque = Vec3::Zero();
+  double saturated_fraction = 0.0;
+  std::uint64_t rejected_steps = 0;
+  bool diverged = false;
+};
+
+struct LinkResult {
+  std::string from;
+  std::string to;
+  double weight = 0.0;
+  ChannelStats stats;
+  std::uint64_t stale = 0;  // out-of-order arrivals ignored by the receiver
+  double max_age_s = 0.0;   // largest equivalent delay (3.34) seen by the controller
+};
+
+struct RunResult {
+  double simulated_s = 0.0;
+  double wall_s = 0.0;
+  std::uint64_t control_steps = 0;
+  GraphReport graph;
+  std::vector<AgentResult> agents;
+  std::vector<LinkResult> links;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(Scenario scenario);
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+  Simulation(Simulation&&) = delete;
+  Simulation& operator=(Simulation&&) = delete;
+  ~Simulation();
+
+  // Runs to the end; progress(fraction) is called about 20 times a second of wall time.
+  void run(const std::function<void(double)>& progress = {});
+
+  const RunResult& result() const { return result_; }
+  const CsvTable& timeseries() const { return table_; }
+  const Scenario& scenario() const { return sc_; }
+
+ private:
+  struct Link;
+  void build_links();
+  void build_columns();
+  void exchange_and_control(TimeNs now, bool send, bool rec);
+  void record(double t, const control::AgentState& leader);
+  void accumulate(double t, const control::AgentState& leader);
+  void finish();
+
+  Scenario sc_;
+  Graph graph_;
+  LeaderTrajectory leader_;
+  std::vector<std::unique_ptr<FollowerBase>> agents_;
+  std::vector<std::unique_ptr<Link>> links_;
+  CsvTable table_;
+  std::vector<double> row_;
+  std::vector<std::vector<double>> errors_;  // per agent, samples in the metrics window
+  RunResult result_;
+};
+
+}  // namespace antsm::sil

@@ -1,0 +1,197 @@
+// antsm: the SIL command-line tool.
+//   antsm run SCENARIO [--set key=value ...] [--out DIR] [--no-plots]
+//   antsm sweep SCENARIO --vary key=v1,v2,... [--repeat N] [--jobs N] [--shard K/N] [--out DIR]
+//   antsm list
+//   antsm check SCENARIO [--set key=value ...]
+// SCENARIO is a path or the name of a bundled scenario (sil/scenarios/NAME.toml).
+#include "sil/report/run_report.hpp"
+#include "sil/scenario/scenario.hpp"
+#include "sil/scenario/toml_reader.hpp"
+#include "sil/sim/simulation.hpp"
+#include "sil/tool/progress.hpp"
+#include "sil/tool/sweep.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+namespace {
+
+namespace fs = std::filesystem;
+using antsm::sil::Scenario;
+
+fs::path bundled_dir() {
+  return fs::path(ANTSM_SOURCE_DIR) / "sil" / "scenarios";
+}
+
+std::string resolve_scenario(const std::string& arg) {
+  if (fs::exists(arg)) {
+    return arg;
+  }
+  const fs::path bundled = bundled_dir() / (arg + ".toml");
+  if (fs::exists(bundled)) {
+    return fs::proximate(bundled).string();  // relative to the working directory if possible
+  }
+  throw antsm::sil::ScenarioError("no scenario file '" + arg +
+                                  "' and no bundled scenario of that name (see `antsm list`)");
+}
+
+// First comment block of a scenario file, for `antsm list`.
+std::string header_line(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("# ", 0) == 0) {
+      return line.substr(2);
+    }
+  }
+  return "";
+}
+
+int cmd_list() {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(bundled_dir())) {
+    if (e.path().extension() == ".toml") {
+      files.push_back(e.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    std::cout << std::left << std::setw(26) << f.stem().string() << header_line(f) << "\n";
+  }
+  return 0;
+}
+
+int cmd_check(const std::string& scenario, const std::vector<std::string>& sets) {
+  const Scenario sc = antsm::sil::load_scenario(resolve_scenario(scenario), sets);
+  const antsm::sil::Graph g(sc.network.adjacency, sc.network.leader_weights);
+  std::cout << sc.file << ": ok\n  " << sc.name << ": " << sc.arms.size() << " arm(s), "
+            << sc.duration_s << " s at " << 1.0 / sc.control_period_s << " Hz control, "
+            << 1.0 / sc.physics_step_s
+            << " Hz physics\n  graph: leader globally reachable, followers "
+            << (g.report().followers_strongly_connected
+                    ? "strongly"
+                    : (g.report().followers_weakly_connected ? "weakly" : "not"))
+            << " connected, " << (g.report().followers_balanced ? "balanced" : "unbalanced")
+            << "\n";
+  return 0;
+}
+
+int cmd_run(const std::string& scenario, const std::vector<std::string>& sets, fs::path out,
+            bool plots) {
+  const Scenario sc = antsm::sil::load_scenario(resolve_scenario(scenario), sets);
+  if (out.empty()) {
+    out = fs::path("out") / sc.name;
+  }
+  antsm::sil::Simulation sim(sc);
+  {
+    antsm::sil::Progress bar("run " + sc.name);
+    sim.run([&](double f) {
+      std::ostringstream d;
+      d << std::fixed << std::setprecision(1) << f * sc.duration_s << "/" << sc.duration_s << " s";
+      bar.update(f, d.str());
+    });
+  }
+  antsm::sil::write_run_outputs(sim, out, plots && sc.plots);
+  const auto& r = sim.result();
+  std::cout << sc.name << ": " << std::fixed << std::setprecision(2) << r.simulated_s
+            << " s simulated in " << r.wall_s << " s (" << std::setprecision(0)
+            << r.simulated_s / r.wall_s << "x real time)\n";
+  for (const auto& a : r.agents) {
+    std::cout << "  " << std::left << std::setw(8) << a.name << std::scientific
+              << std::setprecision(3) << " error mean " << a.error.mean << " m, median "
+              << a.error.median << " m, IQR [" << a.error.q1 << ", " << a.error.q3
+              << "] m, outliers " << a.error.outliers << (a.diverged ? "  DIVERGED" : "") << "\n";
+  }
+  std::cout << "  report: " << (out / "report.md").string() << "\n";
+  bool diverged = false;
+  for (const auto& a : r.agents) {
+    diverged = diverged || a.diverged;
+  }
+  return diverged ? 3 : 0;
+}
+
+int dispatch(int argc, char** argv) {
+  CLI::App app{"antsm: software-in-the-loop runs of the thesis's networked manipulators"};
+  app.require_subcommand(1);
+  std::string scenario;
+  std::vector<std::string> sets;
+  fs::path out;
+  bool no_plots = false;
+
+  auto* run = app.add_subcommand("run", "run one scenario and write its report");
+  run->add_option("scenario", scenario, "scenario file or bundled name")->required();
+  run->add_option("--set", sets, "override a key: dotted.key=value (repeatable)");
+  run->add_option("--out", out, "output folder (default out/<scenario name>)");
+  run->add_flag("--no-plots", no_plots, "skip the PNG plots");
+
+  antsm::sil::SweepOptions sw;
+  std::vector<std::string> varies;
+  std::string shard = "1/1";
+  auto* sweep = app.add_subcommand("sweep", "run a scenario over a grid of values");
+  sweep->add_option("scenario", sw.scenario, "scenario file or bundled name")->required();
+  sweep->add_option("--vary", varies, "key=v1,v2,... (repeatable: Cartesian product)")->required();
+  sweep->add_option("--set", sw.sets, "override a key for every run (repeatable)");
+  sweep->add_option("--repeat", sw.repeat, "runs per grid point with seeds seed, seed+1, ...")
+      ->check(CLI::Range(1, 100000));
+  sweep->add_option("--jobs", sw.jobs, "parallel runs on this machine")
+      ->check(CLI::Range(1, 1024))
+      ->default_val(std::max(1U, std::thread::hardware_concurrency()));
+  sweep->add_option("--shard", shard, "K/N: run only the K-th of N interleaved slices");
+  sweep->add_option("--out", sw.out, "output folder (default out/<scenario name>-sweep)");
+  sweep->add_flag("--plots", sw.plots, "write plots for every run");
+
+  auto* list = app.add_subcommand("list", "list the bundled scenarios");
+  auto* check = app.add_subcommand("check", "validate a scenario without running it");
+  check->add_option("scenario", scenario, "scenario file or bundled name")->required();
+  check->add_option("--set", sets, "override a key: dotted.key=value (repeatable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (*list) {
+    return cmd_list();
+  }
+  if (*check) {
+    return cmd_check(scenario, sets);
+  }
+  if (*run) {
+    return cmd_run(scenario, sets, out, !no_plots);
+  }
+  sw.scenario = resolve_scenario(sw.scenario);
+  for (const auto& v : varies) {
+    sw.axes.push_back(antsm::sil::parse_vary(v));
+  }
+  antsm::sil::parse_shard(shard, sw.shard_index, sw.shard_count);
+  if (sw.out.empty()) {
+    const Scenario sc = antsm::sil::load_scenario(sw.scenario, sw.sets);
+    sw.out = fs::path("out") / (sc.name + "-sweep" +
+                                (sw.shard_count > 1 ? "-shard" + std::to_string(sw.shard_index) +
+                                                          "of" + std::to_string(sw.shard_count)
+                                                    : ""));
+  }
+  const int failures = antsm::sil::run_sweep(sw);
+  std::cout << "sweep: " << (sw.out / "table.md").string()
+            << (failures > 0 ? " (with failures)" : "") << "\n";
+  return failures > 0 ? 4 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return dispatch(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "antsm: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << "antsm: unknown error\n";
+  }
+  return 2;
+}

@@ -1,0 +1,15 @@
+# Component tests of the SIL harness (GoogleTest): network model statistics, metrics,
+# scenario validation, plant features, simulation determinism.
+add_executable(antsm_component_tests
+  test_expression.cpp
+  test_graph.cpp
+  test_network.cpp
+  test_metrics.cpp
+  test_plant.cpp
+  test_scenario.cpp
+  test_simulation.cpp
+)
+target_compile_definitions(antsm_component_tests PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(antsm_component_tests PRIVATE antsm_sil antsm_test_support antsm_warnings
+                      antsm_sanitizers)
+gtest_discover_tests(antsm_component_tests PROPERTIES LABELS "component" DISCOVERY_TIMEOUT 60)

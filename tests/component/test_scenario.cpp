@@ -1,0 +1,173 @@
+// Scenario validation: every bad input is rejected with the file, the line, the dotted key,
+// the value and what was expected; every bundled scenario is valid.
+#include "sil/scenario/scenario.hpp"
+#include "sil/scenario/toml_reader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace antsm::sil {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kValid = R"toml([scenario]
+name = "t"
+duration_s = 1.0
+
+[leader]
+kind = "task"
+position = ["0.2", "0.05*sin(t)", "0.05"]
+
+[network]
+adjacency = [[0]]
+leader_weights = [1]
+
+[controller]
+kind = "consensus_pd"
+kp = [60, 60, 60]
+kd = [2, 2, 2]
+
+[[arm]]
+model = "omni"
+q0 = [0.0, 0.5, -1.0]
+)toml";
+
+class ScenarioFile : public ::testing::Test {
+ protected:
+  std::string write(const std::string& text) {
+    const fs::path p = fs::temp_directory_path() /
+                       ("antsm_scenario_" + std::to_string(counter_++) + "_" +
+                        ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".toml");
+    std::ofstream(p) << text;
+    files_.push_back(p);
+    return p.string();
+  }
+  void TearDown() override {
+    for (const auto& f : files_) {
+      fs::remove(f);
+    }
+  }
+  // The error text of loading text with overrides ("" if it loads).
+  std::string error(const std::string& text, const std::vector<std::string>& sets = {}) {
+    try {
+      (void)load_scenario(write(text), sets);
+    } catch (const ScenarioError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  static std::string replace(std::string s, const std::string& a, const std::string& b) {
+    const auto at = s.find(a);
+    EXPECT_NE(at, std::string::npos) << a;
+    return s.replace(at, a.size(), b);
+  }
+
+ private:
+  std::vector<fs::path> files_;
+  int counter_ = 0;
+};
+
+TEST_F(ScenarioFile, ValidScenarioLoadsWithDefaults) {
+  const Scenario s = load_scenario(write(kValid));
+  EXPECT_EQ(s.name, "t");
+  EXPECT_EQ(s.arms.size(), 1U);
+  EXPECT_EQ(s.arms[0].name, "F1");
+  EXPECT_DOUBLE_EQ(s.control_period_s, 1e-3);
+  EXPECT_DOUBLE_EQ(s.metrics_to_s, 1.0);
+}
+
+TEST_F(ScenarioFile, UnknownKeyNamesFileLineAndAllowedKeys) {
+  const std::string e = error(replace(kValid, "duration_s = 1.0", "duration_s = 1.0\ndurtion = 2"));
+  EXPECT_NE(e.find(".toml:4: unknown key scenario.durtion"), std::string::npos) << e;
+  EXPECT_NE(e.find("duration_s"), std::string::npos) << e;  // listed among the allowed keys
+}
+
+TEST_F(ScenarioFile, WrongTypeNamesValueAndExpectation) {
+  const std::string e = error(replace(kValid, "duration_s = 1.0", "duration_s = true"));
+  EXPECT_NE(e.find(":3: scenario.duration_s = true is a boolean; expected a number"),
+            std::string::npos)
+      << e;
+  const std::string e2 = error(replace(kValid, "model = \"omni\"", "model = \"puma\""));
+  EXPECT_NE(e2.find("arm.0.model = \"puma\" is not allowed: expected one of omni, two_link"),
+            std::string::npos)
+      << e2;
+}
+
+TEST_F(ScenarioFile, OutOfRangeNamesTheRange) {
+  const std::string e =
+      error(replace(kValid, "leader_weights = [1]",
+                    "leader_weights = [1]\ndelay = { kind = \"constant\", mean_s = -0.1 }"));
+  EXPECT_NE(e.find("network.delay.mean_s = -0.1 is out of range: expected 0 <= mean_s <= 10 (s)"),
+            std::string::npos)
+      << e;
+}
+
+TEST_F(ScenarioFile, JointRangeOfTable34) {
+  const std::string e = error(replace(kValid, "q0 = [0.0, 0.5, -1.0]", "q0 = [0.0, 0.5, -0.1]"));
+  EXPECT_NE(
+      e.find("arm.0.q0 [3] = -0.1 is outside the joint range [-2.45, -0.25] rad of Table 3.4"),
+      std::string::npos)
+      << e;
+}
+
+TEST_F(ScenarioFile, ExpressionErrorsPointIntoTheString) {
+  const std::string e = error(replace(kValid, "\"0.05*sin(t)\"", "\"0.05*sin(f*t)\""));
+  EXPECT_NE(e.find("leader.position[2]"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown name 'f'"), std::string::npos) << e;
+  // With a [constants] table the same expression is fine.
+  EXPECT_EQ(error("[constants]\nf = \"pi/40\"\n" +
+                  replace(kValid, "\"0.05*sin(t)\"", "\"0.05*sin(f*t)\"")),
+            "");
+}
+
+TEST_F(ScenarioFile, CrossChecks) {
+  EXPECT_NE(error(replace(kValid, "leader_weights = [1]", "leader_weights = [1, 1]"))
+                .find("has 1 [[arm]] tables but network.leader_weights has 2"),
+            std::string::npos);
+  EXPECT_NE(error(replace(kValid, "leader_weights = [1]", "leader_weights = [0]"))
+                .find("not globally reachable"),
+            std::string::npos);
+  EXPECT_NE(error(replace(kValid, "kp = [60, 60, 60]", "kp = [60, 60]"))
+                .find("controller.kp has 2 values; expected 3"),
+            std::string::npos);
+  EXPECT_NE(error(replace(kValid, "kind = \"consensus_pd\"", "kind = \"joint_pd\""))
+                .find("needs leader.kind = \"joint\""),
+            std::string::npos);
+  EXPECT_NE(error(kValid, {"scenario.physics_step_s=0.0003"}).find("whole multiple"),
+            std::string::npos);
+}
+
+TEST_F(ScenarioFile, OverridesAreAppliedAndValidated) {
+  const std::string path = write(kValid);
+  const Scenario s = load_scenario(path, {"scenario.duration_s=2.5", "arm.0.q0=[0.1, 0.6, -1.1]"});
+  EXPECT_DOUBLE_EQ(s.duration_s, 2.5);
+  EXPECT_DOUBLE_EQ(s.arms[0].q0[0], 0.1);
+  EXPECT_NE(error(kValid, {"scenario.duraton_s=2"}).find("unknown key scenario.duraton_s"),
+            std::string::npos);
+  EXPECT_NE(error(kValid, {"arm.3.q0=[0,0,0]"}).find("'3' is not an index of an array of 1"),
+            std::string::npos);
+  EXPECT_NE(error(kValid, {"scenario.duration_s"}).find("expected key=value"), std::string::npos);
+}
+
+TEST_F(ScenarioFile, TomlSyntaxErrorsCarryLineAndColumn) {
+  const std::string e = error("[scenario\nname = 1\n");
+  EXPECT_NE(e.find(".toml:1:"), std::string::npos) << e;
+}
+
+TEST(BundledScenarios, AllValidate) {
+  const fs::path dir = fs::path(ANTSM_SOURCE_DIR) / "sil" / "scenarios";
+  int n = 0;
+  for (const auto& f : fs::directory_iterator(dir)) {
+    if (f.path().extension() == ".toml") {
+      EXPECT_NO_THROW((void)load_scenario(f.path().string())) << f.path();
+      ++n;
+    }
+  }
+  EXPECT_GT(n, 0);
+}
+
+}  // namespace
+}  // namespace antsm::sil

@@ -1,0 +1,12 @@
+# Scenario specs (Catch2 v2, BDD style): the thesis's claims asserted through full SIL runs.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+add_executable(antsm_scenario_specs
+  main.cpp
+  spec_omni_network_pd.cpp
+)
+target_compile_definitions(antsm_scenario_specs PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(antsm_scenario_specs PRIVATE "${PROJECT_SOURCE_DIR}")
+target_link_libraries(antsm_scenario_specs PRIVATE antsm_sil Catch2::Catch2 antsm_warnings
+                      antsm_sanitizers)
+catch_discover_tests(antsm_scenario_specs PROPERTIES LABELS "scenario;slow")

@@ -1,0 +1,39 @@
+// Helpers for the scenario specs: load a bundled scenario (with overrides), run it, and keep
+// the outputs under the build tree for inspection when a spec fails.
+#pragma once
+
+#include "sil/report/run_report.hpp"
+#include "sil/scenario/scenario.hpp"
+#include "sil/sim/simulation.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace antsm::spec {
+
+inline std::string bundled(const std::string& name) {
+  return (std::filesystem::path(ANTSM_SOURCE_DIR) / "sil" / "scenarios" / (name + ".toml"))
+      .string();
+}
+
+// Runs the scenario and writes its outputs (without plots) to spec-out/<name>.
+inline std::unique_ptr<sil::Simulation> run(const std::string& name,
+                                            const std::vector<std::string>& sets = {}) {
+  auto sim = std::make_unique<sil::Simulation>(sil::load_scenario(bundled(name), sets));
+  sim->run();
+  sil::write_run_outputs(*sim, std::filesystem::path("spec-out") / name, false);
+  return sim;
+}
+
+inline const sil::AgentResult& agent(const sil::Simulation& s, const std::string& name) {
+  for (const auto& a : s.result().agents) {
+    if (a.name == name) {
+      return a;
+    }
+  }
+  throw std::out_of_range("no agent " + name);
+}
+
+}  // namespace antsm::spec
