@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite, as `make test` and CI run it: install what is missing, check
 # formatting, build and test the optimised host build (every test), build and test the
-# ASan+UBSan build (all but the slow scenario specs), then clang-tidy.
+# ASan+UBSan build (all but the scenario specs, which are full SIL runs and 10x slower
+# there), then clang-tidy.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"

@@ -9,4 +9,7 @@ target_compile_definitions(antsm_scenario_specs PRIVATE ANTSM_SOURCE_DIR="${PROJ
 target_include_directories(antsm_scenario_specs PRIVATE "${PROJECT_SOURCE_DIR}")
 target_link_libraries(antsm_scenario_specs PRIVATE antsm_sil Catch2::Catch2 antsm_warnings
                       antsm_sanitizers)
-catch_discover_tests(antsm_scenario_specs PROPERTIES LABELS "scenario;slow")
+# Catch2's runner instantiates libstdc++'s <regex>, where GCC 12 with the sanitizers reports a
+# -Wmaybe-uninitialized false positive inside std::function; the specs themselves keep it.
+set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+catch_discover_tests(antsm_scenario_specs PROPERTIES LABELS "scenario")
