@@ -9,6 +9,7 @@ add_library(antsm_sil STATIC
   net/gilbert_elliott.cpp
   net/graph.cpp
   report/atomic_file.cpp
+  report/case_report.cpp
   report/csv_table.cpp
   report/metrics.cpp
   report/plotter.cpp
@@ -18,6 +19,7 @@ add_library(antsm_sil STATIC
   scenario/toml_reader.cpp
   sim/leader.cpp
   sim/simulation.cpp
+  tool/batch.cpp
   tool/progress.cpp
   tool/sweep.cpp
 )

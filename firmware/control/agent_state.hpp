@@ -17,11 +17,19 @@ inline constexpr int kMaxNeighbours = 8;
 struct AgentState {
   Vec7 pose = (Vec7() << 0, 0, 0, 1, 0, 0, 0).finished();  // [p; xi]
   Vec7 pose_rate = Vec7::Zero();                           // [p_dot; xi_dot]
-  Vec7 pose_accel = Vec7::Zero();                          // [p_ddot; xi_ddot]
+  Vec7 pose_accel = Vec7::Zero();  // [p_ddot; xi_ddot]: model-based estimate (5.8) or exact
+  // Chapter 5: the sender's adaptive estimate Theta_hat, regressor Phi (3.29) and
+  // ||M_bar^+||_1, from which a receiver forms the bound B_ae of (5.12).
+  double theta_hat = 0.0;
+  double regressor = 0.0;
+  double inertia_pinv_norm = 0.0;
 
   Vec3 position() const { return pose.head<3>(); }
   Vec3 velocity() const { return pose_rate.head<3>(); }
   Vec3 acceleration() const { return pose_accel.head<3>(); }
+  Quatd orientation() const { return pose.tail<4>(); }
+  Quatd orientation_rate() const { return pose_rate.tail<4>(); }
+  Quatd orientation_accel() const { return pose_accel.tail<4>(); }
 };
 
 struct NeighbourSample {

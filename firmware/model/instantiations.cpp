@@ -1,5 +1,6 @@
 // Explicit instantiations of the model templates for the two arms of the thesis, so the
 // firmware library holds the code the arm controller runs (see math/instantiations.cpp).
+#include "firmware/control/adaptive_ntsm.hpp"
 #include "firmware/control/consensus_pd.hpp"
 #include "firmware/control/joint_pd.hpp"
 #include "firmware/model/analytic_jacobian.hpp"
@@ -52,4 +53,10 @@ template class JointPd<model::PhantomOmni>;
 template class JointPd<model::TwoLinkPlanar>;
 template class ConsensusPd<model::PhantomOmni>;
 template class ConsensusPd<model::TwoLinkPlanar>;
+template class Ntsm<model::PhantomOmni, 7>;
+template class Ntsm<model::PhantomOmni, 3>;
+template class Ntsm<model::TwoLinkPlanar, 7>;
+template class Ntsm<model::TwoLinkPlanar, 3>;
+template class AdaptiveNtsm<model::PhantomOmni, 3>;
+template class AdaptiveNtsm<model::TwoLinkPlanar, 3>;
 }  // namespace antsm::control

@@ -63,11 +63,33 @@ std::map<std::string, double> summary_values(const Scenario& sc, const RunResult
     v[p + "error.max"] = a.error.max;
     v[p + "error.outliers"] = static_cast<double>(a.error.outliers);
     v[p + "error.final"] = a.final_error;
+    v[p + "lag_s"] = a.lag_s;
+    v[p + "convergence_s"] = a.convergence_s;
+    if (sc.transition_axis >= 0) {
+      v[p + "transition.overshoot_pre_pct"] = a.transition.overshoot_pre_pct;
+      v[p + "transition.undershoot_pre_pct"] = a.transition.undershoot_pre_pct;
+      v[p + "transition.overshoot_post_pct"] = a.transition.overshoot_post_pct;
+      v[p + "transition.undershoot_post_pct"] = a.transition.undershoot_post_pct;
+      v[p + "transition.transition_s"] = a.transition.transition_s;
+      v[p + "transition.settling_s"] =
+          a.transition.settled ? a.transition.settling_s : std::nan("");
+    }
+    v[p + "orientation_error.mean"] = a.orientation_error.mean;
+    v[p + "orientation_error.median"] = a.orientation_error.median;
+    v[p + "orientation_error.iqr"] = a.orientation_error.iqr;
+    v[p + "orientation_error.max"] = a.orientation_error.max;
     v[p + "saturated_fraction"] = a.saturated_fraction;
     for (int k = 0; k < 3; ++k) {
       v[p + "max_abs_torque." + std::to_string(k + 1)] = a.max_abs_torque(k);
     }
   }
+  v["agents.all.error.mean"] = r.pooled_error.mean;
+  v["agents.all.error.median"] = r.pooled_error.median;
+  v["agents.all.error.q1"] = r.pooled_error.q1;
+  v["agents.all.error.q3"] = r.pooled_error.q3;
+  v["agents.all.error.iqr"] = r.pooled_error.iqr;
+  v["agents.all.error.max"] = r.pooled_error.max;
+  v["agents.all.error.outliers"] = static_cast<double>(r.pooled_error.outliers);
   for (const auto& l : r.links) {
     const std::string p = "links." + l.from + "_to_" + l.to + ".";
     v[p + "loss_rate"] = l.stats.loss_rate();
@@ -75,7 +97,6 @@ std::map<std::string, double> summary_values(const Scenario& sc, const RunResult
     v[p + "mean_delay_s"] = l.stats.mean_delay_s();
     v[p + "max_age_s"] = l.max_age_s;
   }
-  (void)sc;
   return v;
 }
 
@@ -113,6 +134,9 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
     agents.insert(a.name,
                   toml::table{{"model", a.model},
                               {"error_m", box_table(a.error)},
+                              {"orientation_error", box_table(a.orientation_error)},
+                              {"lag_s", a.lag_s},
+                              {"convergence_s", a.convergence_s},
                               {"final_error_m", a.final_error},
                               {"max_abs_torque_nm", tau},
                               {"saturated_fraction", a.saturated_fraction},

@@ -3,6 +3,9 @@
 // sil/scenarios/ and each starts with a header naming its thesis section and assumptions.
 #pragma once
 
+#include "firmware/control/logistic_gain.hpp"
+#include "firmware/control/mixed_feedback.hpp"
+#include "firmware/control/switching.hpp"
 #include "firmware/model/friction.hpp"
 #include "sil/net/delay_model.hpp"
 #include "sil/net/gilbert_elliott.hpp"
@@ -74,13 +77,24 @@ struct NetworkSpec {
   GilbertElliottSpec loss = GilbertElliottSpec::none();
 };
 
-enum class ControllerKind : std::uint8_t { kJointPd, kConsensusPd };
+enum class ControllerKind : std::uint8_t { kJointPd, kConsensusPd, kNtsm, kAdaptiveNtsm };
 
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::kConsensusPd;
+  // PD baselines
   std::vector<double> kp;
   std::vector<double> kd;
   bool gravity_compensation = true;
+  // NTSM (§4.2) and adaptive NTSM (§5.2)
+  int task_dim = 7;  // 7: full pose [p; xi], 3: position
+  control::FeedbackType feedback = control::FeedbackType::kMixed;
+  int alpha_h = 3;  // alpha = (2h+1)/(2h-1); 3 gives 7/5
+  double beta = 1.0;
+  control::SwitchingGain gain{};
+  control::Switching switching{};
+  double nominal_delay_s = 0.0;
+  double theta0 = 0.0;
+  double theta_max = 1e300;
 };
 
 struct ThesisReference {
@@ -88,6 +102,23 @@ struct ThesisReference {
   std::string metric;  // summary key it compares with, e.g. "agents.F1.error.mean"
   double value = 0.0;
   std::string unit;
+};
+
+// A named variant of the scenario (one row of a thesis table or one curve of a figure): the
+// overrides applied on top of the file, and the thesis's numbers for that row.
+struct CaseSpec {
+  std::string name;
+  std::string group;                        // the table the case belongs to in the combined report
+  std::vector<std::string> sets;            // "dotted.key=value" overrides
+  std::vector<ThesisReference> references;  // metric: a per-agent key such as "error.mean"
+  std::vector<std::string> metrics;         // the group's table columns (default: report.metrics)
+};
+
+// What the combined report of the cases tabulates.
+struct ReportSpec {
+  std::vector<std::string> agents;   // default: every arm
+  std::vector<std::string> metrics;  // per-agent keys, default error.mean/median/q1/q3/outliers
+  std::string note;                  // a paragraph shown above the tables
 };
 
 struct Scenario {
@@ -102,12 +133,16 @@ struct Scenario {
   double record_period_s = 1e-3;
   double metrics_from_s = 0.0;
   double metrics_to_s = 0.0;
+  double convergence_fraction = 0.02;  // converged once ||e|| stays below this share of ||e(0)||
+  int transition_axis = -1;            // 0, 1, 2: waveform metrics (Appendix D) on x, y or z
   bool plots = true;
   LeaderSpec leader;
   std::vector<ArmSpec> arms;
   NetworkSpec network;
   ControllerSpec controller;
   std::vector<ThesisReference> references;
+  std::vector<CaseSpec> cases;
+  ReportSpec report;
   std::vector<std::string> overrides;  // --set assignments applied, for the report
 };
 

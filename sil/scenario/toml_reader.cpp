@@ -199,6 +199,29 @@ std::string TableReader::choice_or(std::string_view key, std::string fallback,
   return has(key) ? choice(key, options) : (used_.insert(std::string(key)), std::move(fallback));
 }
 
+std::vector<std::string> TableReader::strings_or(std::string_view key,
+                                                 std::vector<std::string> fallback) {
+  const toml::node* n = get(key);
+  if (n == nullptr) {
+    return fallback;
+  }
+  const auto* a = n->as_array();
+  if (a == nullptr) {
+    throw ScenarioError(location(n) + path(key) + " = " + show_node(*n) + " is " + type_name(*n) +
+                        "; expected an array of strings");
+  }
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const auto* s = a->get(i)->as_string();
+    if (s == nullptr) {
+      throw ScenarioError(location(a->get(i)) + path(key) + "[" + std::to_string(i + 1) + "] is " +
+                          type_name(*a->get(i)) + "; expected a string");
+    }
+    out.push_back(s->get());
+  }
+  return out;
+}
+
 std::vector<double> TableReader::numbers(std::string_view key, std::size_t size, Range r) {
   const toml::node& n = require(key);
   const auto* a = n.as_array();
@@ -220,6 +243,25 @@ std::vector<double> TableReader::numbers(std::string_view key, std::size_t size,
 std::vector<double> TableReader::numbers_or(std::string_view key, std::vector<double> fallback,
                                             std::size_t size, Range r) {
   return has(key) ? numbers(key, size, r) : (used_.insert(std::string(key)), std::move(fallback));
+}
+
+std::vector<const toml::node*> TableReader::raw_array(std::string_view key) {
+  const toml::node& n = require(key);
+  const auto* a = n.as_array();
+  if (a == nullptr || a->empty()) {
+    throw ScenarioError(location(&n) + path(key) + " is " + type_name(n) +
+                        "; expected a non-empty array of values");
+  }
+  std::vector<const toml::node*> out;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::node* v = a->get(i);
+    if (v->is_table() || v->is_array()) {
+      throw ScenarioError(location(v) + path(key) + "[" + std::to_string(i + 1) + "] is " +
+                          type_name(*v) + "; expected a number, string or boolean");
+    }
+    out.push_back(v);
+  }
+  return out;
 }
 
 std::vector<std::vector<double>> TableReader::matrix(std::string_view key, Range r) {

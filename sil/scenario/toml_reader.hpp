@@ -54,10 +54,13 @@ class TableReader {
   std::string choice_or(std::string_view key, std::string fallback,
                         std::initializer_list<std::string_view> options);
   // A list of numbers; size 0 accepts any length.
+  std::vector<std::string> strings_or(std::string_view key, std::vector<std::string> fallback);
   std::vector<double> numbers(std::string_view key, std::size_t size, Range r);
   std::vector<double> numbers_or(std::string_view key, std::vector<double> fallback,
                                  std::size_t size, Range r);
   std::vector<std::vector<double>> matrix(std::string_view key, Range r);
+  // The elements of an array of scalars, unconverted.
+  std::vector<const toml::node*> raw_array(std::string_view key);
   // A list of expressions of t (strings or numbers); size 0 accepts any length.
   std::vector<Expression> expressions(std::string_view key, std::size_t size,
                                       const std::map<std::string, double>& constants);

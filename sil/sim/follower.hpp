@@ -4,9 +4,13 @@
 // arm-controller firmware.
 #pragma once
 
+#include "firmware/control/adaptive_ntsm.hpp"
 #include "firmware/control/agent_state.hpp"
 #include "firmware/control/consensus_pd.hpp"
 #include "firmware/control/joint_pd.hpp"
+#include "firmware/control/ntsm.hpp"
+#include "firmware/control/published_state.hpp"
+#include "firmware/control/task_space_law.hpp"
 #include "firmware/math/filtered_differentiator.hpp"
 #include "firmware/model/analytic_jacobian.hpp"
 #include "sil/common/random.hpp"
@@ -32,6 +36,18 @@ struct InLink {
   Receiver receiver;
 };
 
+// Internal signals of the sliding-mode laws, for the time series (zero for the PD laws).
+struct LawDiagnostics {
+  double s_norm = 0.0;  // ||s||
+  double kappa = 0.0;
+  double theta_hat = 0.0;
+  double b_sd = 0.0;
+  double b_ae = 0.0;
+  double b_tv = 0.0;
+  bool history_short = false;
+  bool singular = false;
+};
+
 // What the simulation needs of an agent, independent of the arm model.
 class FollowerBase {
  public:
@@ -48,8 +64,10 @@ class FollowerBase {
   virtual bool advance(double t_s, double dt_s) = 0;
   // The state this agent publishes (as measured, i.e. what its neighbours can know).
   virtual const control::AgentState& published() const = 0;
-  // The true end-effector position, for the tracking metrics.
+  // The true end-effector pose, for the tracking metrics.
   virtual Vec3 true_position() const = 0;
+  virtual Quatd true_orientation() const = 0;
+  virtual const LawDiagnostics& diagnostics() const = 0;
   // Joint angles, commanded and applied torques (first dof() entries valid).
   virtual Vec3 joint_angles() const = 0;
   virtual Vec3 commanded_torque() const = 0;
@@ -74,29 +92,19 @@ class Follower final : public FollowerBase {
       : plant_(plant_config(sc, arm)),
         sensor_(sensor_spec(arm), stream_seed(seed, 1)),
         disturbance_(disturbance_spec(arm), stream_seed(seed, 2), sc.control_period_s),
-        human_force_(arm.human_force),
-        period_s_(sc.control_period_s) {
-    const A nominal{};
-    if (sc.controller.kind == ControllerKind::kJointPd) {
-      typename control::JointPd<A>::Gains g;
-      for (int k = 0; k < kDof; ++k) {
-        g.kp(k) = sc.controller.kp[static_cast<std::size_t>(k)];
-        g.kd(k) = sc.controller.kd[static_cast<std::size_t>(k)];
-      }
-      g.gravity_compensation = sc.controller.gravity_compensation;
-      law_.template emplace<control::JointPd<A>>(nominal, g);
-    } else {
-      typename control::ConsensusPd<A>::Gains g;
-      g.kp = Vec3(sc.controller.kp[0], sc.controller.kp[1], sc.controller.kp[2]);
-      g.kd = Vec3(sc.controller.kd[0], sc.controller.kd[1], sc.controller.kd[2]);
-      law_.template emplace<control::ConsensusPd<A>>(nominal, g);
-    }
+        human_force_(arm.human_force) {
+    make_law(sc.controller);
     if (arm.differentiate_velocity) {
       differentiator_ = math::FilteredDifferentiator<double, kDof>::make(arm.velocity_filter_tau_s,
                                                                          sc.control_period_s);
     }
     publish(plant_.q(), plant_.qd());
   }
+  Follower(const Follower&) = delete;
+  Follower& operator=(const Follower&) = delete;
+  Follower(Follower&&) = delete;
+  Follower& operator=(Follower&&) = delete;
+  ~Follower() override = default;
 
   int dof() const override { return kDof; }
 
@@ -107,21 +115,9 @@ class Follower final : public FollowerBase {
       differentiator_->step(q);
       qd = differentiator_->velocity();
     }
-    publish(q, qd);
     saturated_ = false;
     rejected_ = false;
-    if (auto* pd = std::get_if<control::JointPd<A>>(&law_)) {
-      Vec3 q_ref;
-      Vec3 qd_ref;
-      leader.joints(to_seconds(now), q_ref, qd_ref);
-      const auto st =
-          pd->step(q, qd, JointVector(q_ref.head<kDof>()), JointVector(qd_ref.head<kDof>()), tau_);
-      note(st);
-    } else if (auto* cpd = std::get_if<control::ConsensusPd<A>>(&law_)) {
-      const auto out = cpd->step(input(now, q, qd));
-      tau_ = out.tau;
-      note(out.status);
-    }
+    std::visit([&](auto& law) { run_law(law, now, leader, q, qd); }, law_);
   }
 
   bool advance(double t_s, double dt_s) override {
@@ -137,6 +133,10 @@ class Follower final : public FollowerBase {
   Vec3 true_position() const override {
     return plant_.true_model().forward_kinematics(plant_.q()).p;
   }
+  Quatd true_orientation() const override {
+    return plant_.true_model().forward_kinematics(plant_.q()).xi;
+  }
+  const LawDiagnostics& diagnostics() const override { return diag_; }
   Vec3 joint_angles() const override { return pad(plant_.q()); }
   Vec3 commanded_torque() const override { return pad(tau_); }
   Vec3 applied_torque() const override { return pad(plant_.applied_torque()); }
@@ -192,14 +192,101 @@ class Follower final : public FollowerBase {
     rejected_ = st == control::StepStatus::kRejectedNonFinite;
   }
 
+  // The published state of a PD law: pose, rate and the model-based acceleration (5.8).
   void publish(const JointVector& q, const JointVector& qd) {
     const A arm{};
-    const model::Pose x = arm.forward_kinematics(q);
-    const auto ja = model::analytic_jacobian<kDof>(arm.geometric_jacobian(q), x.xi);
-    const Vec7 rate = ja * qd;
-    state_.pose_accel = (rate - state_.pose_rate) / period_s_;  // unfiltered backward difference
-    state_.pose = x.stacked();
-    state_.pose_rate = rate;
+    const auto tj = control::task_jacobian<A, 7>(arm, q, qd);
+    state_ = control::published_state<A>(arm.dynamics(q, qd), tj.pose, tj.pose_rate, tj.analytic,
+                                         tj.analytic_dot, qd, tau_);
+  }
+
+  void make_law(const ControllerSpec& c) {
+    const A nominal{};
+    switch (c.kind) {
+      case ControllerKind::kJointPd: {
+        typename control::JointPd<A>::Gains g;
+        for (int k = 0; k < kDof; ++k) {
+          g.kp(k) = c.kp[static_cast<std::size_t>(k)];
+          g.kd(k) = c.kd[static_cast<std::size_t>(k)];
+        }
+        g.gravity_compensation = c.gravity_compensation;
+        law_.template emplace<control::JointPd<A>>(nominal, g);
+        return;
+      }
+      case ControllerKind::kConsensusPd: {
+        typename control::ConsensusPd<A>::Gains g;
+        g.kp = Vec3(c.kp[0], c.kp[1], c.kp[2]);
+        g.kd = Vec3(c.kd[0], c.kd[1], c.kd[2]);
+        law_.template emplace<control::ConsensusPd<A>>(nominal, g);
+        return;
+      }
+      case ControllerKind::kNtsm: {
+        control::NtsmConfig n;
+        n.feedback = c.feedback;
+        n.alpha = *math::NtsmExponent::from_h(c.alpha_h);
+        n.beta = c.beta;
+        n.kappa = c.gain;
+        n.switching = c.switching;
+        n.nominal_delay = static_cast<TimeNs>(std::llround(c.nominal_delay_s * 1e9));
+        if (c.task_dim == 7) {
+          law_.template emplace<control::Ntsm<A, 7>>(nominal, n);
+        } else {
+          law_.template emplace<control::Ntsm<A, 3>>(nominal, n);
+        }
+        return;
+      }
+      case ControllerKind::kAdaptiveNtsm: {
+        control::AdaptiveNtsmConfig n;
+        n.alpha = *math::NtsmExponent::from_h(c.alpha_h);
+        n.beta = c.beta;
+        n.kappa = c.gain;
+        n.switching = c.switching;
+        n.nominal_delay = static_cast<TimeNs>(std::llround(c.nominal_delay_s * 1e9));
+        n.theta0 = c.theta0;
+        n.theta_max = c.theta_max;
+        law_.template emplace<control::AdaptiveNtsm<A, 3>>(nominal, n);
+        return;
+      }
+    }
+  }
+
+  void run_law(std::monostate&, TimeNs, const LeaderTrajectory&, const JointVector&,
+               const JointVector&) {}
+
+  void run_law(control::JointPd<A>& pd, TimeNs now, const LeaderTrajectory& leader,
+               const JointVector& q, const JointVector& qd) {
+    Vec3 q_ref;
+    Vec3 qd_ref;
+    leader.joints(to_seconds(now), q_ref, qd_ref);
+    note(pd.step(q, qd, JointVector(q_ref.head<kDof>()), JointVector(qd_ref.head<kDof>()), tau_));
+    publish(q, qd);
+  }
+
+  void run_law(control::ConsensusPd<A>& cpd, TimeNs now, const LeaderTrajectory&,
+               const JointVector& q, const JointVector& qd) {
+    const auto out = cpd.step(input(now, q, qd));
+    tau_ = out.tau;
+    note(out.status);
+    publish(q, qd);
+  }
+
+  template <typename Law>
+  void run_law(Law& law, TimeNs now, const LeaderTrajectory&, const JointVector& q,
+               const JointVector& qd) {
+    const auto out = law.step(input(now, q, qd));
+    tau_ = out.tau;
+    note(out.status);
+    state_ = out.published;
+    diag_.s_norm = out.s.norm();
+    diag_.kappa = out.kappa;
+    diag_.history_short = out.history_short;
+    diag_.singular = out.singular;
+    if constexpr (requires { out.theta_hat; }) {
+      diag_.theta_hat = out.theta_hat;
+      diag_.b_sd = out.bounds.self_delay;
+      diag_.b_ae = out.bounds.acceleration_error;
+      diag_.b_tv = out.bounds.time_varying;
+    }
   }
 
   control::FollowerInput<kDof> input(TimeNs now, const JointVector& q,
@@ -230,10 +317,12 @@ class Follower final : public FollowerBase {
   Disturbance<kDof> disturbance_;
   std::vector<Expression> human_force_;
   std::optional<math::FilteredDifferentiator<double, kDof>> differentiator_;
-  std::variant<std::monostate, control::JointPd<A>, control::ConsensusPd<A>> law_;
+  std::variant<std::monostate, control::JointPd<A>, control::ConsensusPd<A>, control::Ntsm<A, 7>,
+               control::Ntsm<A, 3>, control::AdaptiveNtsm<A, 3>>
+      law_;
+  LawDiagnostics diag_{};
   control::AgentState state_{};
   JointVector tau_ = JointVector::Zero();
-  double period_s_;
   bool saturated_ = false;
   bool rejected_ = false;
 };

@@ -1,11 +1,13 @@
 #include "sil/sim/simulation.hpp"
 
+#include "firmware/math/quaternion.hpp"
 #include "firmware/model/phantom_omni.hpp"
 #include "firmware/model/two_link_planar.hpp"
 #include "sil/scenario/toml_reader.hpp"
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 namespace antsm::sil {
 
@@ -19,6 +21,11 @@ struct Simulation::Link {
 };
 
 namespace {
+
+// Distance of xi_i (x) xi_0* from the nearer of +-xi^I (Lemma 3.2, (4.10)).
+double orientation_error(const Quatd& xi, const Quatd& xi0) {
+  return math::alignment_error<double>(math::quaternion_error<double>(xi, xi0)).norm();
+}
 
 std::size_t channel_capacity(const Scenario& sc) {
   // Packets in flight at once: the longest delay over the packet period, with margin.
@@ -40,16 +47,23 @@ Simulation::Simulation(Scenario scenario)
     : sc_(std::move(scenario)),
       graph_(sc_.network.adjacency, sc_.network.leader_weights, "network"),
       leader_(sc_.leader),
-      table_({}, 0) {
+      table_({}, 0),
+      sliding_mode_(sc_.controller.kind == ControllerKind::kNtsm ||
+                    sc_.controller.kind == ControllerKind::kAdaptiveNtsm),
+      adaptive_(sc_.controller.kind == ControllerKind::kAdaptiveNtsm) {
   for (std::size_t i = 0; i < sc_.arms.size(); ++i) {
     agents_.push_back(make_follower(sc_, sc_.arms[i], stream_seed(sc_.seed, 100 + i)));
   }
   build_links();
   build_columns();
   errors_.resize(agents_.size());
+  orientation_errors_.resize(agents_.size());
   const auto window =
       static_cast<std::size_t>((sc_.metrics_to_s - sc_.metrics_from_s) / sc_.control_period_s) + 2;
   for (auto& e : errors_) {
+    e.reserve(window);
+  }
+  for (auto& e : orientation_errors_) {
     e.reserve(window);
   }
   result_.graph = graph_.report();
@@ -104,8 +118,18 @@ void Simulation::build_columns() {
       cols.push_back(p + c);
     }
     cols.push_back(p + "e");
+    cols.push_back(p + "eo");
     for (int k = 1; k <= n; ++k) {
       cols.push_back(p + "tau" + std::to_string(k));
+    }
+    if (sliding_mode_) {
+      cols.push_back(p + "s");
+      cols.push_back(p + "kappa");
+    }
+    if (adaptive_) {
+      for (const char* c : {"theta", "Bsd", "Bae", "Btv"}) {
+        cols.push_back(p + c);
+      }
     }
   }
   for (const auto& l : links_) {
@@ -136,9 +160,21 @@ void Simulation::record(double t, const control::AgentState& l) {
       row_[c++] = p(k);
     }
     row_[c++] = (p - l.position()).norm();
+    row_[c++] = orientation_error(a->true_orientation(), l.orientation());
     const Vec3 tau = a->applied_torque();
     for (int k = 0; k < a->dof(); ++k) {
       row_[c++] = tau(k);
+    }
+    const LawDiagnostics& d = a->diagnostics();
+    if (sliding_mode_) {
+      row_[c++] = d.s_norm;
+      row_[c++] = d.kappa;
+    }
+    if (adaptive_) {
+      row_[c++] = d.theta_hat;
+      row_[c++] = d.b_sd;
+      row_[c++] = d.b_ae;
+      row_[c++] = d.b_tv;
     }
   }
   const auto now = static_cast<TimeNs>(std::llround(t * 1e9));
@@ -146,17 +182,33 @@ void Simulation::record(double t, const control::AgentState& l) {
     row_[c++] = lk->receiver->has_value() ? 1e3 * to_seconds(lk->receiver->age(now)) : std::nan("");
     row_[c++] = lk->last_lost ? 1.0 : 0.0;
   }
+  if (c != row_.size()) {
+    throw std::logic_error("time-series row filled with " + std::to_string(c) + " of " +
+                           std::to_string(row_.size()) + " values");
+  }
   table_.append(row_);
 }
 
-void Simulation::accumulate(double t, const control::AgentState& leader) {
+// Statistics are taken on the record grid (output.record_period_s), as the thesis's "4000
+// data" per dataset; maxima and the convergence time on every control step.
+void Simulation::accumulate(double t, const control::AgentState& leader, bool sample) {
   const Vec3 p0 = leader.position();
+  if (initial_error_.empty()) {
+    for (const auto& a : agents_) {
+      initial_error_.push_back((a->true_position() - p0).norm());
+    }
+  }
   for (std::size_t i = 0; i < agents_.size(); ++i) {
     auto& a = *agents_[i];
     auto& r = result_.agents[i];
     const double e = (a.true_position() - p0).norm();
-    if (t >= sc_.metrics_from_s - 1e-12 && t <= sc_.metrics_to_s + 1e-12) {
+    if (e > sc_.convergence_fraction * initial_error_[i]) {
+      r.convergence_s = t;
+    }
+    if (sample && t >= sc_.metrics_from_s - 1e-12 && t <= sc_.metrics_to_s + 1e-12) {
       errors_[i].push_back(e);
+      orientation_errors_[i].push_back(
+          orientation_error(a.true_orientation(), leader.orientation()));
     }
     r.final_error = e;
     r.max_abs_torque = r.max_abs_torque.cwiseMax(a.applied_torque().cwiseAbs());
@@ -186,7 +238,7 @@ void Simulation::exchange_and_control(TimeNs now, bool send, bool rec) {
       l->last_lost = l->channel.send(now, s) != SendResult::kQueued;
     }
   }
-  accumulate(t, leader_state);
+  accumulate(t, leader_state, rec);
   if (rec) {
     record(t, leader_state);
   }
@@ -230,6 +282,61 @@ void Simulation::run(const std::function<void(double)>& progress) {
   }
 }
 
+double Simulation::best_lag(std::size_t agent) const {
+  const CsvTable& t = table_;
+  const std::size_t n = t.row_count();
+  if (n < 4) {
+    return 0.0;
+  }
+  const std::string p = sc_.arms[agent].name + "_";
+  const std::size_t cx = t.column(p + "x");
+  const std::size_t lx = t.column("L_x");
+  const double dt = t.at(1, 0) - t.at(0, 0);
+  std::size_t first = 0;
+  while (first < n && t.at(first, 0) < sc_.metrics_from_s) {
+    ++first;
+  }
+  const auto max_back = static_cast<long>(std::lround(2.0 / dt));
+  const auto max_ahead = static_cast<long>(std::lround(1.0 / dt));
+  double best = 1e300;
+  long best_k = 0;
+  for (long k = -max_ahead; k <= max_back; ++k) {
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (std::size_t r = first; r < n; ++r) {
+      const long src = static_cast<long>(r) - k;
+      if (src < 0 || src >= static_cast<long>(n) || t.at(r, 0) > sc_.metrics_to_s) {
+        continue;
+      }
+      for (std::size_t d = 0; d < 3; ++d) {
+        const double e = t.at(r, cx + d) - t.at(static_cast<std::size_t>(src), lx + d);
+        sum += e * e;
+      }
+      ++count;
+    }
+    if (count > 0 && sum / static_cast<double>(count) < best) {
+      best = sum / static_cast<double>(count);
+      best_k = k;
+    }
+  }
+  return static_cast<double>(best_k) * dt;
+}
+
+TransitionMetrics Simulation::transition_of(std::size_t agent) const {
+  const std::size_t n = table_.row_count();
+  const auto axis = static_cast<std::size_t>(sc_.transition_axis);
+  const std::size_t col = table_.column(sc_.arms[agent].name + "_x") + axis;
+  const std::size_t lcol = table_.column("L_x") + axis;
+  std::vector<double> t(n);
+  std::vector<double> y(n);
+  for (std::size_t r = 0; r < n; ++r) {
+    t[r] = table_.at(r, 0);
+    y[r] = table_.at(r, col);
+  }
+  // From the arm's initial coordinate to the leader's final one (a step reference).
+  return transition_metrics(t, y, y.front(), table_.at(n - 1, lcol), 0.05);
+}
+
 void Simulation::finish() {
   for (const auto& l : links_) {
     LinkResult lr;
@@ -241,11 +348,21 @@ void Simulation::finish() {
     lr.max_age_s = l->max_age_s;
     result_.links.push_back(lr);
   }
+  std::vector<double> pooled;
+  for (const auto& e : errors_) {
+    pooled.insert(pooled.end(), e.begin(), e.end());
+  }
+  result_.pooled_error = box_stats(pooled);
   for (std::size_t i = 0; i < agents_.size(); ++i) {
     auto& r = result_.agents[i];
     r.name = sc_.arms[i].name;
     r.model = name_of(sc_.arms[i].model);
     r.error = box_stats(errors_[i]);
+    r.orientation_error = box_stats(orientation_errors_[i]);
+    r.lag_s = best_lag(i);
+    if (sc_.transition_axis >= 0) {
+      r.transition = transition_of(i);
+    }
     r.saturated_fraction /= static_cast<double>(result_.control_steps);
   }
 }

@@ -29,8 +29,15 @@ namespace antsm::sil {
 struct AgentResult {
   std::string name;
   std::string model;
-  BoxStats error;  // ||p_i - p_0|| over the metrics window, m
+  BoxStats error;              // ||p_i - p_0|| over the metrics window, m
+  BoxStats orientation_error;  // ||xi_i (x) xi_0* - (+-xi^I)|| (Lemma 3.2), same window
   double final_error = 0.0;
+  // Phase shift (§4.1): the delay tau in [-1, 2] s minimising the RMS of p_i(t) - p_0(t - tau)
+  // over the metrics window, on the record grid.
+  double lag_s = 0.0;
+  // Convergence time: the last time ||e|| exceeded convergence_fraction ||e(0)|| (0 if never).
+  double convergence_s = 0.0;
+  TransitionMetrics transition{};  // on the transition_axis coordinate, if one is set
   Vec3 max_abs_torque = Vec3::Zero();
   double saturated_fraction = 0.0;
   std::uint64_t rejected_steps = 0;
@@ -52,6 +59,7 @@ struct RunResult {
   std::uint64_t control_steps = 0;
   GraphReport graph;
   std::vector<AgentResult> agents;
+  BoxStats pooled_error;  // the errors of all followers together ("agents.all")
   std::vector<LinkResult> links;
 };
 
@@ -77,8 +85,10 @@ class Simulation {
   void build_columns();
   void exchange_and_control(TimeNs now, bool send, bool rec);
   void record(double t, const control::AgentState& leader);
-  void accumulate(double t, const control::AgentState& leader);
+  void accumulate(double t, const control::AgentState& leader, bool sample);
   void finish();
+  double best_lag(std::size_t agent) const;
+  TransitionMetrics transition_of(std::size_t agent) const;
 
   Scenario sc_;
   Graph graph_;
@@ -86,8 +96,12 @@ class Simulation {
   std::vector<std::unique_ptr<FollowerBase>> agents_;
   std::vector<std::unique_ptr<Link>> links_;
   CsvTable table_;
+  bool sliding_mode_ = false;  // record the NTSM internals
+  bool adaptive_ = false;      // and the adaptive ones
   std::vector<double> row_;
   std::vector<std::vector<double>> errors_;  // per agent, samples in the metrics window
+  std::vector<std::vector<double>> orientation_errors_;
+  std::vector<double> initial_error_;
   RunResult result_;
 };
 

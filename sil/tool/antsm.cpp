@@ -4,15 +4,18 @@
 //   antsm list
 //   antsm check SCENARIO [--set key=value ...]
 // SCENARIO is a path or the name of a bundled scenario (sil/scenarios/NAME.toml).
+#include "sil/report/case_report.hpp"
 #include "sil/report/run_report.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/scenario/toml_reader.hpp"
 #include "sil/sim/simulation.hpp"
+#include "sil/tool/batch.hpp"
 #include "sil/tool/progress.hpp"
 #include "sil/tool/sweep.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -82,11 +85,53 @@ int cmd_check(const std::string& scenario, const std::vector<std::string>& sets)
   return 0;
 }
 
+// Runs every [[case]] of a scenario (in parallel) and writes the combined report.
+int run_cases(const Scenario& sc, const std::vector<std::string>& sets, const fs::path& out,
+              bool plots, int jobs) {
+  std::vector<antsm::sil::BatchJob> batch;
+  std::vector<antsm::sil::CaseResult> results(sc.cases.size());
+  for (std::size_t i = 0; i < sc.cases.size(); ++i) {
+    std::ostringstream dir;
+    dir << "case-" << std::setw(2) << std::setfill('0') << i + 1 << "-"
+        << antsm::sil::slug(sc.cases[i].name);
+    results[i].dir = dir.str();
+    std::vector<std::string> case_sets = sets;
+    case_sets.insert(case_sets.end(), sc.cases[i].sets.begin(), sc.cases[i].sets.end());
+    batch.push_back({case_sets, out / results[i].dir});
+  }
+  const auto outcomes =
+      antsm::sil::run_batch(sc.file, batch, jobs, plots, true, "cases " + sc.name);
+  int failures = 0;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    results[i].ok = outcomes[i].ok;
+    results[i].error = outcomes[i].error;
+    results[i].metrics = outcomes[i].metrics;
+    failures += outcomes[i].ok ? 0 : 1;
+  }
+  antsm::sil::write_case_report(sc, results, out);
+  std::cout << sc.name << ": " << sc.cases.size() << " cases, " << failures << " failed\n"
+            << "  report: " << (out / "report.md").string() << "\n";
+  return failures > 0 ? 4 : 0;
+}
+
 int cmd_run(const std::string& scenario, const std::vector<std::string>& sets, fs::path out,
-            bool plots) {
-  const Scenario sc = antsm::sil::load_scenario(resolve_scenario(scenario), sets);
+            bool plots, const std::string& only_case, int jobs) {
+  Scenario sc = antsm::sil::load_scenario(resolve_scenario(scenario), sets);
   if (out.empty()) {
     out = fs::path("out") / sc.name;
+  }
+  if (!sc.cases.empty() && only_case.empty()) {
+    return run_cases(sc, sets, out, plots, jobs);
+  }
+  if (!only_case.empty()) {
+    const auto it = std::find_if(sc.cases.begin(), sc.cases.end(),
+                                 [&](const auto& c) { return c.name == only_case; });
+    if (it == sc.cases.end()) {
+      throw antsm::sil::ScenarioError(sc.file + ": no [[case]] named \"" + only_case + "\"");
+    }
+    std::vector<std::string> case_sets = sets;
+    case_sets.insert(case_sets.end(), it->sets.begin(), it->sets.end());
+    sc = antsm::sil::load_scenario(sc.file, case_sets);
   }
   antsm::sil::Simulation sim(sc);
   {
@@ -129,6 +174,10 @@ int dispatch(int argc, char** argv) {
   run->add_option("--set", sets, "override a key: dotted.key=value (repeatable)");
   run->add_option("--out", out, "output folder (default out/<scenario name>)");
   run->add_flag("--no-plots", no_plots, "skip the PNG plots");
+  std::string only_case;
+  int run_jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  run->add_option("--case", only_case, "run only the [[case]] of this name");
+  run->add_option("--jobs", run_jobs, "cases run in parallel")->check(CLI::Range(1, 1024));
 
   antsm::sil::SweepOptions sw;
   std::vector<std::string> varies;
@@ -163,7 +212,7 @@ int dispatch(int argc, char** argv) {
     return cmd_check(scenario, sets);
   }
   if (*run) {
-    return cmd_run(scenario, sets, out, !no_plots);
+    return cmd_run(scenario, sets, out, !no_plots, only_case, run_jobs);
   }
   sw.scenario = resolve_scenario(sw.scenario);
   for (const auto& v : varies) {

@@ -5,7 +5,7 @@
 #include "sil/scenario/scenario.hpp"
 #include "sil/scenario/toml_reader.hpp"
 #include "sil/sim/simulation.hpp"
-#include "sil/tool/progress.hpp"
+#include "sil/tool/batch.hpp"
 
 #include <algorithm>
 #include <array>
@@ -29,11 +29,7 @@ struct RunPlan {
   std::uint64_t seed;
 };
 
-struct RunOutcome {
-  bool ok = false;
-  std::string error;
-  std::map<std::string, double> metrics;
-};
+using RunOutcome = BatchOutcome;
 
 std::string csv_escape(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) {
@@ -130,49 +126,18 @@ std::vector<RunPlan> plan_runs(const SweepOptions& o, std::uint64_t base_seed) {
   return plans;
 }
 
-RunOutcome execute(const SweepOptions& o, const RunPlan& p) {
-  RunOutcome out;
-  try {
-    std::vector<std::string> sets = o.sets;
-    for (std::size_t a = 0; a < o.axes.size(); ++a) {
-      sets.push_back(o.axes[a].key + "=" + p.values[a]);
-    }
-    sets.push_back("scenario.seed=" + std::to_string(p.seed));
-    const Scenario sc = load_scenario(o.scenario, sets);
-    Simulation sim(sc);
-    sim.run();
-    write_run_outputs(sim, o.out / "runs" / std::to_string(p.index), o.plots);
-    out.metrics = summary_values(sc, sim.result());
-    out.ok = true;
-  } catch (const std::exception& e) {
-    out.error = e.what();
-  }
-  return out;
-}
-
 std::vector<RunOutcome> execute_all(const SweepOptions& o, const std::vector<RunPlan>& plans) {
-  std::vector<RunOutcome> outcomes(plans.size());
-  std::atomic<std::size_t> next{0};
-  std::atomic<std::size_t> done{0};
-  Progress progress("sweep", o.progress);
-  const auto worker = [&] {
-    for (std::size_t k = next++; k < plans.size(); k = next++) {
-      outcomes[k] = execute(o, plans[k]);
-      const std::size_t d = ++done;
-      progress.update(static_cast<double>(d) / static_cast<double>(plans.size()),
-                      std::to_string(d) + "/" + std::to_string(plans.size()) + " runs");
+  std::vector<BatchJob> jobs;
+  jobs.reserve(plans.size());
+  for (const RunPlan& p : plans) {
+    BatchJob job{o.sets, o.out / "runs" / std::to_string(p.index)};
+    for (std::size_t a = 0; a < o.axes.size(); ++a) {
+      job.sets.push_back(o.axes[a].key + "=" + p.values[a]);
     }
-  };
-  const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(plans.size())));
-  std::vector<std::thread> threads;
-  threads.reserve(static_cast<std::size_t>(jobs));
-  for (int j = 0; j < jobs; ++j) {
-    threads.emplace_back(worker);
+    job.sets.push_back("scenario.seed=" + std::to_string(p.seed));
+    jobs.push_back(std::move(job));
   }
-  for (auto& t : threads) {
-    t.join();
-  }
-  return outcomes;
+  return run_batch(o.scenario, jobs, o.jobs, o.plots, o.progress, "sweep");
 }
 
 bool in_markdown(const std::string& key) {
