@@ -14,6 +14,8 @@ add_library(antsm_sil STATIC
   report/metrics.cpp
   report/plotter.cpp
   report/run_report.cpp
+  scenario/case_loader.cpp
+  scenario/controller_loader.cpp
   scenario/expression.cpp
   scenario/scenario_loader.cpp
   scenario/toml_reader.cpp

@@ -2,6 +2,7 @@
 #include "firmware/model/phantom_omni.hpp"
 #include "firmware/model/two_link_planar.hpp"
 #include "sil/net/graph.hpp"
+#include "sil/scenario/loader_parts.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/scenario/toml_reader.hpp"
 
@@ -25,8 +26,13 @@ const char* name_of(ArmKind k) {
 
 namespace {
 
+using detail::expand_case_grid;
+using detail::kAnyReal;
+using detail::read_cases;
+using detail::read_controller;
+using detail::read_references;
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr Range kAnyReal{-1e9, 1e9};
 constexpr Range kProbability{0.0, 1.0};
 
 ArmKind arm_kind(const std::string& s) {
@@ -311,222 +317,6 @@ NetworkSpec read_network(TableReader r, const std::string& file) {
   }
   r.finish();
   return net;
-}
-
-int read_alpha(TableReader& r) {
-  // alpha as "7/5" (the thesis's notation) or as h of alpha = (2h+1)/(2h-1).
-  if (r.has("alpha")) {
-    const std::string text = r.string("alpha");
-    const auto slash = text.find('/');
-    int num = 0;
-    int den = 0;
-    try {
-      num = std::stoi(text.substr(0, slash));
-      den = slash == std::string::npos ? 0 : std::stoi(text.substr(slash + 1));
-    } catch (const std::exception&) {
-      r.fail("alpha", "= \"" + text + "\" is not a ratio like \"7/5\"");
-    }
-    const auto e = math::NtsmExponent::from_ratio(num, den);
-    if (!e) {
-      r.fail("alpha", "= \"" + text +
-                          "\" is not of the form (2h+1)/(2h-1) with h >= 2 (5/3, 7/5, 9/7, ...)");
-    }
-    return e->h();
-  }
-  return static_cast<int>(
-      r.integer_or("alpha_h", 3, math::NtsmExponent::kMinH, math::NtsmExponent::kMaxH));
-}
-
-control::SwitchingGain read_gain(TableReader& r) {
-  control::SwitchingGain g;
-  g.kappa0 = r.number_or("kappa", 1.0, Range{0.0, 1e6});
-  if (auto t = r.optional_table("gain")) {
-    const std::string k = t->choice("kind", {"constant", "logistic", "half_logistic"});
-    g.kind = k == "constant"   ? control::GainKind::kConstant
-             : k == "logistic" ? control::GainKind::kFullLogistic
-                               : control::GainKind::kHalfLogistic;
-    g.kappa0 = t->number_or("kappa0", g.kappa0, Range{0.0, 1e6});
-    g.l1 = t->number_or("l1", 0.0, Range{0.0, 1e6});
-    g.l2 = t->number_or("l2", 0.0, Range{0.0, 1e6});
-    g.p = t->number_or("p", 1000.0, Range{1e-6, 1e9});
-    g.t_sm = t->number_or("t_sm", 0.13, Range{0.0, 1e4, "s"});
-    g.base = t->number_or("base", std::numbers::e, Range{1.000001, 1e6});
-    t->finish();
-  }
-  return g;
-}
-
-ControllerSpec read_controller(TableReader r) {
-  ControllerSpec c;
-  const std::string k = r.choice("kind", {"joint_pd", "consensus_pd", "ntsm", "adaptive_ntsm"});
-  c.kind = k == "joint_pd"       ? ControllerKind::kJointPd
-           : k == "consensus_pd" ? ControllerKind::kConsensusPd
-           : k == "ntsm"         ? ControllerKind::kNtsm
-                                 : ControllerKind::kAdaptiveNtsm;
-  if (c.kind == ControllerKind::kJointPd || c.kind == ControllerKind::kConsensusPd) {
-    c.kp = r.numbers("kp", 0, Range{0.0, 1e6});
-    c.kd = r.numbers("kd", 0, Range{0.0, 1e6});
-    c.gravity_compensation = r.boolean_or("gravity_compensation", true);
-    r.finish();
-    return c;
-  }
-  const bool adaptive = c.kind == ControllerKind::kAdaptiveNtsm;
-  c.task_dim = r.choice_or("task_space", adaptive ? "position" : "full_pose",
-                           {"full_pose", "position"}) == "full_pose"
-                   ? 7
-                   : 3;
-  if (adaptive && c.task_dim != 3) {
-    r.fail("task_space",
-           "= \"full_pose\": the adaptive NTSM of chapter 5 is translational (\"position\")");
-  }
-  const std::string fb =
-      r.choice_or("feedback", adaptive ? "mixed_inexact" : "mixed",
-                  {"without_self_delay", "exact_self_delay", "mixed", "mixed_inexact"});
-  c.feedback = fb == "without_self_delay" ? control::FeedbackType::kNoSelfDelay
-               : fb == "exact_self_delay" ? control::FeedbackType::kExactSelfDelay
-               : fb == "mixed"            ? control::FeedbackType::kMixed
-                                          : control::FeedbackType::kMixedInexact;
-  if (adaptive && c.feedback != control::FeedbackType::kMixedInexact) {
-    r.fail("feedback",
-           "= \"" + fb +
-               "\": the adaptive NTSM uses the inexact self-delay (5.3)-(5.4): \"mixed_inexact\"");
-  }
-  c.alpha_h = read_alpha(r);
-  c.beta = r.number_or("beta", 1.0, Range{1e-6, 1e6});
-  c.gain = read_gain(r);
-  const std::string sw = r.choice_or("switching", "sign", {"sign", "saturation", "boundary_layer"});
-  c.switching.kind = sw == "sign"         ? control::SwitchingKind::kSign
-                     : sw == "saturation" ? control::SwitchingKind::kSaturation
-                                          : control::SwitchingKind::kBoundaryLayer;
-  c.switching.delta = r.number_or("delta", 0.08, Range{1e-9, 1e6});
-  c.nominal_delay_s = r.number_or("nominal_delay_s", 0.0, Range{0.0, 10.0, "s"});
-  if (adaptive) {
-    c.theta0 = r.number_or("theta0", 0.0, Range{0.0, 1e9});
-    c.theta_max = r.number_or("theta_max", 1e300, Range{0.0, 1e300});
-  }
-  r.finish();
-  return c;
-}
-
-std::vector<ThesisReference> read_references(std::vector<TableReader> tables) {
-  std::vector<ThesisReference> out;
-  for (auto& r : tables) {
-    ThesisReference t;
-    t.label = r.string_or("label", "");
-    t.metric = r.string("metric");
-    t.value = r.number("value", kAnyReal);
-    t.unit = r.string_or("unit", "");
-    r.finish();
-    out.push_back(t);
-  }
-  return out;
-}
-
-std::vector<CaseSpec> read_cases(std::vector<TableReader> tables) {
-  std::vector<CaseSpec> out;
-  for (auto& r : tables) {
-    CaseSpec c;
-    c.name = r.string("name");
-    c.group = r.string_or("group", "");
-    c.sets = r.strings_or("set", {});
-    c.metrics = r.strings_or("metrics", {});
-    if (r.has("reference")) {
-      c.references = read_references(r.tables("reference"));
-    } else {
-      r.known({"reference"});
-    }
-    r.finish();
-    out.push_back(c);
-  }
-  return out;
-}
-
-// The text of a TOML scalar as it would be written in a --set assignment.
-std::string literal(const toml::node& n) {
-  if (const auto* str = n.as_string()) {
-    return '"' + str->get() + '"';
-  }
-  if (const auto* f = n.as_floating_point()) {
-    std::array<char, 32> buf{};
-    const auto r = std::to_chars(buf.begin(), buf.end(), f->get());  // shortest round trip
-    std::string text(buf.data(), r.ptr);
-    if (text.find_first_of(".eEn") == std::string::npos) {
-      text += ".0";  // keep it a TOML float
-    }
-    return text;
-  }
-  std::ostringstream s;
-  n.visit([&s](const auto& v) { s << v; });
-  return s.str();
-}
-
-std::string plain(const toml::node& n) {
-  if (const auto* str = n.as_string()) {
-    return str->get();
-  }
-  return literal(n);
-}
-
-// [[case_grid]]: the Cartesian product of its [[case_grid.axis]] lists (the first axis varies
-// slowest), named by substituting {key} in the name template; thesis values come as one flat
-// list per metric in the same order.
-std::vector<CaseSpec> expand_case_grid(TableReader g) {
-  const std::string group = g.string_or("group", "");
-  const std::string name = g.string("name");
-  const std::vector<std::string> common = g.strings_or("set", {});
-  const std::vector<std::string> metrics = g.strings_or("metrics", {});
-  std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::string>>>> axes;
-  for (auto& a : g.tables("axis")) {
-    const std::string key = a.string("key");
-    std::vector<std::pair<std::string, std::string>> values;
-    for (const toml::node* v : a.raw_array("values")) {
-      values.emplace_back(literal(*v), plain(*v));
-    }
-    a.finish();
-    axes.emplace_back(key, values);
-  }
-  std::size_t total = 1;
-  for (const auto& a : axes) {
-    total *= a.second.size();
-  }
-  std::vector<CaseSpec> out(total);
-  for (std::size_t c = 0; c < total; ++c) {
-    CaseSpec& cs = out[c];
-    cs.group = group;
-    cs.name = name;
-    cs.sets = common;
-    cs.metrics = metrics;
-    std::size_t rest = c;
-    std::vector<std::size_t> idx(axes.size());
-    for (std::size_t a = axes.size(); a-- > 0;) {
-      idx[a] = rest % axes[a].second.size();
-      rest /= axes[a].second.size();
-    }
-    for (std::size_t a = 0; a < axes.size(); ++a) {
-      const auto& [key, values] = axes[a];
-      cs.sets.push_back(key + "=" + values[idx[a]].first);
-      const std::string placeholder = "{" + key + "}";
-      for (auto at = cs.name.find(placeholder); at != std::string::npos;
-           at = cs.name.find(placeholder)) {
-        cs.name.replace(at, placeholder.size(), values[idx[a]].second);
-      }
-    }
-  }
-  if (g.has("reference")) {
-    for (auto& r : g.tables("reference")) {
-      const std::string metric = r.string("metric");
-      const auto values = r.numbers("values", total, kAnyReal);
-      const std::string unit = r.string_or("unit", "");
-      r.finish();
-      for (std::size_t c = 0; c < total; ++c) {
-        out[c].references.push_back({"", metric, values[c], unit});
-      }
-    }
-  } else {
-    g.known({"reference"});
-  }
-  g.finish();
-  return out;
 }
 
 void cross_check(Scenario& s, TableReader& root) {

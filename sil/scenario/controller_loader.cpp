@@ -1,0 +1,109 @@
+// [controller]: the PD baselines, the NTSM of §4.2 and the adaptive NTSM of §5.2.
+#include "firmware/math/ntsm_power.hpp"
+#include "sil/scenario/loader_parts.hpp"
+
+#include <numbers>
+#include <string>
+
+namespace antsm::sil::detail {
+
+namespace {
+
+int read_alpha(TableReader& r) {
+  // alpha as "7/5" (the thesis's notation) or as h of alpha = (2h+1)/(2h-1).
+  if (r.has("alpha")) {
+    const std::string text = r.string("alpha");
+    const auto slash = text.find('/');
+    int num = 0;
+    int den = 0;
+    try {
+      num = std::stoi(text.substr(0, slash));
+      den = slash == std::string::npos ? 0 : std::stoi(text.substr(slash + 1));
+    } catch (const std::exception&) {
+      r.fail("alpha", "= \"" + text + "\" is not a ratio like \"7/5\"");
+    }
+    const auto e = math::NtsmExponent::from_ratio(num, den);
+    if (!e) {
+      r.fail("alpha", "= \"" + text +
+                          "\" is not of the form (2h+1)/(2h-1) with h >= 2 (5/3, 7/5, 9/7, ...)");
+    }
+    return e->h();
+  }
+  return static_cast<int>(
+      r.integer_or("alpha_h", 3, math::NtsmExponent::kMinH, math::NtsmExponent::kMaxH));
+}
+
+control::SwitchingGain read_gain(TableReader& r) {
+  control::SwitchingGain g;
+  g.kappa0 = r.number_or("kappa", 1.0, Range{0.0, 1e6});
+  if (auto t = r.optional_table("gain")) {
+    const std::string k = t->choice("kind", {"constant", "logistic", "half_logistic"});
+    g.kind = k == "constant"   ? control::GainKind::kConstant
+             : k == "logistic" ? control::GainKind::kFullLogistic
+                               : control::GainKind::kHalfLogistic;
+    g.kappa0 = t->number_or("kappa0", g.kappa0, Range{0.0, 1e6});
+    g.l1 = t->number_or("l1", 0.0, Range{0.0, 1e6});
+    g.l2 = t->number_or("l2", 0.0, Range{0.0, 1e6});
+    g.p = t->number_or("p", 1000.0, Range{1e-6, 1e9});
+    g.t_sm = t->number_or("t_sm", 0.13, Range{0.0, 1e4, "s"});
+    g.base = t->number_or("base", std::numbers::e, Range{1.000001, 1e6});
+    t->finish();
+  }
+  return g;
+}
+
+}  // namespace
+
+ControllerSpec read_controller(TableReader r) {
+  ControllerSpec c;
+  const std::string k = r.choice("kind", {"joint_pd", "consensus_pd", "ntsm", "adaptive_ntsm"});
+  c.kind = k == "joint_pd"       ? ControllerKind::kJointPd
+           : k == "consensus_pd" ? ControllerKind::kConsensusPd
+           : k == "ntsm"         ? ControllerKind::kNtsm
+                                 : ControllerKind::kAdaptiveNtsm;
+  if (c.kind == ControllerKind::kJointPd || c.kind == ControllerKind::kConsensusPd) {
+    c.kp = r.numbers("kp", 0, Range{0.0, 1e6});
+    c.kd = r.numbers("kd", 0, Range{0.0, 1e6});
+    c.gravity_compensation = r.boolean_or("gravity_compensation", true);
+    r.finish();
+    return c;
+  }
+  const bool adaptive = c.kind == ControllerKind::kAdaptiveNtsm;
+  c.task_dim = r.choice_or("task_space", adaptive ? "position" : "full_pose",
+                           {"full_pose", "position"}) == "full_pose"
+                   ? 7
+                   : 3;
+  if (adaptive && c.task_dim != 3) {
+    r.fail("task_space",
+           "= \"full_pose\": the adaptive NTSM of chapter 5 is translational (\"position\")");
+  }
+  const std::string fb =
+      r.choice_or("feedback", adaptive ? "mixed_inexact" : "mixed",
+                  {"without_self_delay", "exact_self_delay", "mixed", "mixed_inexact"});
+  c.feedback = fb == "without_self_delay" ? control::FeedbackType::kNoSelfDelay
+               : fb == "exact_self_delay" ? control::FeedbackType::kExactSelfDelay
+               : fb == "mixed"            ? control::FeedbackType::kMixed
+                                          : control::FeedbackType::kMixedInexact;
+  if (adaptive && c.feedback != control::FeedbackType::kMixedInexact) {
+    r.fail("feedback",
+           "= \"" + fb +
+               "\": the adaptive NTSM uses the inexact self-delay (5.3)-(5.4): \"mixed_inexact\"");
+  }
+  c.alpha_h = read_alpha(r);
+  c.beta = r.number_or("beta", 1.0, Range{1e-6, 1e6});
+  c.gain = read_gain(r);
+  const std::string sw = r.choice_or("switching", "sign", {"sign", "saturation", "boundary_layer"});
+  c.switching.kind = sw == "sign"         ? control::SwitchingKind::kSign
+                     : sw == "saturation" ? control::SwitchingKind::kSaturation
+                                          : control::SwitchingKind::kBoundaryLayer;
+  c.switching.delta = r.number_or("delta", 0.08, Range{1e-9, 1e6});
+  c.nominal_delay_s = r.number_or("nominal_delay_s", 0.0, Range{0.0, 10.0, "s"});
+  if (adaptive) {
+    c.theta0 = r.number_or("theta0", 0.0, Range{0.0, 1e9});
+    c.theta_max = r.number_or("theta_max", 1e300, Range{0.0, 1e300});
+  }
+  r.finish();
+  return c;
+}
+
+}  // namespace antsm::sil::detail
