@@ -17,6 +17,11 @@ target_link_libraries(antsm_bench_models PRIVATE antsm::firmware benchmark::benc
 target_include_directories(antsm_bench_models PRIVATE "${PROJECT_SOURCE_DIR}")
 add_test(NAME bench_models_smoke COMMAND antsm_bench_models --benchmark_min_time=0.001)
 set_tests_properties(bench_models_smoke PROPERTIES LABELS "bench")
+add_executable(antsm_bench_control bench/bench_control.cpp)
+target_link_libraries(antsm_bench_control PRIVATE antsm::firmware benchmark::benchmark antsm_warnings)
+target_include_directories(antsm_bench_control PRIVATE "${PROJECT_SOURCE_DIR}")
+add_test(NAME bench_control_smoke COMMAND antsm_bench_control --benchmark_min_time=0.001)
+set_tests_properties(bench_control_smoke PROPERTIES LABELS "bench")
 add_executable(antsm_bench_sil bench/bench_sil.cpp)
 target_link_libraries(antsm_bench_sil PRIVATE antsm_sil benchmark::benchmark antsm_warnings)
 add_test(NAME bench_sil_smoke COMMAND antsm_bench_sil --benchmark_min_time=0.001

@@ -81,7 +81,7 @@ double first_crossing(std::span<const double> t, const std::vector<double>& u, d
 }  // namespace
 
 TransitionMetrics transition_metrics(std::span<const double> t, std::span<const double> y,
-                                     double s1, double s2, double band) {
+                                     double s1, double s2, double band, double split_s) {
   if (t.size() != y.size()) {
     throw std::invalid_argument("transition_metrics: t and y differ in length");
   }
@@ -101,43 +101,42 @@ TransitionMetrics transition_metrics(std::span<const double> t, std::span<const 
   m.t10_s = first_crossing(t, u, 0.1, 0, i10);
   m.t50_s = first_crossing(t, u, 0.5, 0, i50);
   m.t90_s = first_crossing(t, u, 0.9, 0, i90);
-  if (m.t50_s < 0.0 || m.t10_s < 0.0 || m.t90_s < 0.0) {
+  if (m.t50_s < 0.0 || m.t10_s < 0.0) {
     return m;
   }
   m.valid = true;
-  m.transition_s = m.t90_s - m.t10_s;
-  const double width = 3.0 * m.transition_s;
-  // Post-transition region: from the first sample after t50 inside the s2 boundary, for three
-  // transition durations. Pre-transition region: the three durations up to the last sample
-  // before t50 inside the s1 boundary.
-  std::size_t post = i50;
-  while (post < u.size() && std::fabs(u[post] - 1.0) > band) {
-    ++post;
-  }
-  std::size_t pre = i50 > 0 ? i50 - 1 : 0;
-  while (pre > 0 && std::fabs(u[pre]) > band) {
-    --pre;
-  }
-  double max_post = -1e300;
-  double min_post = 1e300;
-  for (std::size_t k = post; k < u.size() && t[k] <= t[std::min(post, u.size() - 1)] + width; ++k) {
-    max_post = std::max(max_post, u[k]);
-    min_post = std::min(min_post, u[k]);
-  }
-  if (post < u.size()) {
-    m.overshoot_post_pct = 100.0 * (max_post - 1.0);
-    m.undershoot_post_pct = 100.0 * (1.0 - min_post);
-  }
-  double max_pre = -1e300;
-  double min_pre = 1e300;
-  for (std::size_t k = 0; k <= pre; ++k) {
-    if (t[k] >= t[pre] - width) {
-      max_pre = std::max(max_pre, u[k]);
-      min_pre = std::min(min_pre, u[k]);
+  // A waveform that crosses 50 % but never 90 % has no 10-90 % duration; its regions then
+  // span the time from the 10 % crossing to the 50 % crossing, three times over.
+  m.transition_s = m.t90_s >= 0.0 ? m.t90_s - m.t10_s : m.t50_s - m.t10_s;
+  // Aberration regions of the compound waveform (Fig. 5.2(b)): "pre" from the 50 % instant up
+  // to split_s (where the logistic gain switches), "post" after it; without a split the
+  // whole waveform after the 50 % instant is "post". In each region, (D.2) with the final
+  // level: OS = max(u) - 1, and (D.3) after the first crossing of the final level:
+  // US = 1 - min(u), negative when the waveform stays beyond the level; both 0 when the
+  // region never reaches the level.
+  const auto region = [&](double from, double to, double& os, double& us) {
+    double max_u = -1e300;
+    double min_after = 1e300;
+    bool crossed = false;
+    for (std::size_t k = i50; k < u.size(); ++k) {
+      if (t[k] < from || t[k] > to) {
+        continue;
+      }
+      max_u = std::max(max_u, u[k]);
+      crossed = crossed || u[k] >= 1.0;
+      if (crossed) {
+        min_after = std::min(min_after, u[k]);
+      }
     }
+    os = crossed ? 100.0 * (max_u - 1.0) : 0.0;
+    us = crossed ? 100.0 * (1.0 - min_after) : 0.0;
+  };
+  if (split_s > 0.0) {
+    region(m.t50_s, split_s, m.overshoot_pre_pct, m.undershoot_pre_pct);
+    region(std::max(split_s, m.t50_s), t.back(), m.overshoot_post_pct, m.undershoot_post_pct);
+  } else {
+    region(m.t50_s, t.back(), m.overshoot_post_pct, m.undershoot_post_pct);
   }
-  m.overshoot_pre_pct = 100.0 * max_pre;
-  m.undershoot_pre_pct = -100.0 * min_pre;
   // Settling: last sample outside the final boundary.
   std::size_t last_out = u.size();
   for (std::size_t k = u.size(); k-- > 0;) {

@@ -135,6 +135,7 @@ struct Scenario {
   double metrics_to_s = 0.0;
   double convergence_fraction = 0.02;  // converged once ||e|| stays below this share of ||e(0)||
   int transition_axis = -1;            // 0, 1, 2: waveform metrics (Appendix D) on x, y or z
+  double transition_split_s = 0.0;     // pre/post aberration regions split here (0: none)
   bool plots = true;
   LeaderSpec leader;
   std::vector<ArmSpec> arms;

@@ -416,6 +416,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
         r->number_or("convergence_fraction", s.convergence_fraction, Range{1e-6, 1.0});
     const std::string axis = r->choice_or("transition_axis", "none", {"none", "x", "y", "z"});
     s.transition_axis = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
+    s.transition_split_s = r->number_or("transition_split_s", 0.0, Range{0.0, 1e6, "s"});
     r->finish();
   } else {
     s.record_period_s = s.control_period_s;

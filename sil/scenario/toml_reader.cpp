@@ -393,8 +393,13 @@ void apply_override(toml::table& root, const std::string& assignment) {
     throw ScenarioError("--set " + assignment +
                         ": expected key=value, e.g. network.delay.mean_s=0.1");
   }
-  const std::string key = assignment.substr(0, eq);
-  const std::string text = assignment.substr(eq + 1);
+  const auto trim = [](std::string v) {
+    const auto b = v.find_first_not_of(" \t");
+    const auto e = v.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
+  };
+  const std::string key = trim(assignment.substr(0, eq));
+  const std::string text = trim(assignment.substr(eq + 1));
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + text);

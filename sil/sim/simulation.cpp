@@ -334,7 +334,7 @@ TransitionMetrics Simulation::transition_of(std::size_t agent) const {
     y[r] = table_.at(r, col);
   }
   // From the arm's initial coordinate to the leader's final one (a step reference).
-  return transition_metrics(t, y, y.front(), table_.at(n - 1, lcol), 0.05);
+  return transition_metrics(t, y, y.front(), table_.at(n - 1, lcol), 0.05, sc_.transition_split_s);
 }
 
 void Simulation::finish() {

@@ -67,15 +67,34 @@ TEST(Metrics, TransitionOfAnUnderdampedStep) {
   ASSERT_TRUE(m.valid);
   const double os = 100 * std::exp(-std::numbers::pi * 0.5 / std::sqrt(0.75));
   EXPECT_NEAR(m.overshoot_post_pct, os, 0.05);
-  // Before the transition the response rises monotonically from 0: no pre-transition
-  // undershoot, and the pre-transition maximum is the state boundary the region ends at.
-  EXPECT_NEAR(m.undershoot_pre_pct, 0.0, 1e-9);
-  EXPECT_LE(m.overshoot_pre_pct, 5.0 + 1e-9);
+  // After the peak the response swings back below 1 by exp(-2 pi zeta / sqrt(1 - zeta^2)).
+  EXPECT_NEAR(m.undershoot_post_pct, 100 * std::exp(-2 * std::numbers::pi * 0.5 / std::sqrt(0.75)),
+              0.05);
+  // Without a split everything is "post".
+  EXPECT_EQ(m.overshoot_pre_pct, 0.0);
+  EXPECT_EQ(m.undershoot_pre_pct, 0.0);
   // 10-90 % rise time of zeta = 0.5: about 1.64 / wn.
   EXPECT_NEAR(m.transition_s, 1.64 / 20.0, 0.003);
   // 5 % settling: about 3 / (zeta wn) for zeta = 0.5 (envelope), within a period.
   ASSERT_TRUE(m.settled);
   EXPECT_NEAR(m.settling_s, 0.27, 0.05);
+}
+
+TEST(Metrics, CompoundWaveformRegionsSplitAtTheGainSwitch) {
+  std::vector<double> t;
+  std::vector<double> y;
+  step_response(0.5, 20.0, t, y);
+  // Split before the first crossing of the final level (t = 0.121 s): the pre region never
+  // reaches it, the post region holds the overshoot.
+  const TransitionMetrics early = transition_metrics(t, y, 0.0, 1.0, 0.05, 0.10);
+  EXPECT_EQ(early.overshoot_pre_pct, 0.0);
+  EXPECT_NEAR(early.overshoot_post_pct, 16.3, 0.05);
+  // Split long after: the pre region holds the overshoot and the swing back, the settled
+  // post region overshoots by almost nothing.
+  const TransitionMetrics late = transition_metrics(t, y, 0.0, 1.0, 0.05, 1.0);
+  EXPECT_NEAR(late.overshoot_pre_pct, 16.3, 0.05);
+  EXPECT_NEAR(late.undershoot_pre_pct, 2.66, 0.05);
+  EXPECT_LT(std::fabs(late.overshoot_post_pct), 0.01);
 }
 
 TEST(Metrics, NegativeGoingTransitionIsNormalised) {

@@ -2,12 +2,14 @@
 // the outputs under the build tree for inspection when a spec fails.
 #pragma once
 
+#include "sil/report/case_report.hpp"
 #include "sil/report/run_report.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/simulation.hpp"
 
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,24 @@ inline std::unique_ptr<sil::Simulation> run(const std::string& name,
   sim->run();
   sil::write_run_outputs(*sim, std::filesystem::path("spec-out") / name, false);
   return sim;
+}
+
+// Runs the [[case]] named case_name of a bundled scenario.
+inline std::unique_ptr<sil::Simulation> run_case(const std::string& name,
+                                                 const std::string& case_name,
+                                                 std::vector<std::string> sets = {}) {
+  const sil::Scenario base = sil::load_scenario(bundled(name));
+  for (const auto& c : base.cases) {
+    if (c.name == case_name) {
+      sets.insert(sets.begin(), c.sets.begin(), c.sets.end());
+      auto sim = std::make_unique<sil::Simulation>(sil::load_scenario(bundled(name), sets));
+      sim->run();
+      sil::write_run_outputs(*sim, std::filesystem::path("spec-out") / name / sil::slug(case_name),
+                             false);
+      return sim;
+    }
+  }
+  throw std::out_of_range(name + " has no case " + case_name);
 }
 
 inline const sil::AgentResult& agent(const sil::Simulation& s, const std::string& name) {

@@ -21,6 +21,10 @@ set(antsm_unit_sources
   test_task_space_dynamics.cpp
   test_model_uncertainty.cpp
   test_joint_pd.cpp
+  test_logistic_gain.cpp
+  test_mixed_feedback.cpp
+  test_task_space_law.cpp
+  test_ntsm.cpp
 )
 add_executable(antsm_unit_tests ${antsm_unit_sources})
 target_link_libraries(antsm_unit_tests PRIVATE antsm::firmware antsm_test_support antsm_warnings

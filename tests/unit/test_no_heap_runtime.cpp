@@ -1,7 +1,9 @@
 // Run-time proof that the firmware's model evaluations and math never allocate: built
 // against the EIGEN_RUNTIME_NO_MALLOC twin of the firmware library, with Eigen's guard off
 // (an Eigen allocation asserts) and every global operator new counted.
+#include "firmware/control/adaptive_ntsm.hpp"
 #include "firmware/control/joint_pd.hpp"
+#include "firmware/control/ntsm.hpp"
 #include "firmware/math/delay_line.hpp"
 #include "firmware/math/filtered_differentiator.hpp"
 #include "firmware/math/ntsm_power.hpp"
@@ -155,6 +157,26 @@ TEST_F(NoHeap, ControlStep) {
     pd.step(Vec3(0.0, 0.5, -1.0), Vec3::Zero(), Vec3(0.1, 0.6, -1.1), Vec3::Zero(), tau);
   }
   EXPECT_TRUE(tau.allFinite());
+}
+
+TEST_F(NoHeap, SynchronisationControlSteps) {
+  // Whole NTSM (full pose) and adaptive NTSM steps with a neighbour and the leader.
+  static control::Ntsm<model::PhantomOmni, 7> ntsm(model::PhantomOmni(), control::NtsmConfig{});
+  static control::AdaptiveNtsm<model::PhantomOmni, 3> antsm(model::PhantomOmni(),
+                                                            control::AdaptiveNtsmConfig{});
+  control::FollowerInput<3> in;
+  in.q = Vec3(0.1, 0.8, -1.2);
+  in.qd = Vec3(0.05, -0.02, 0.01);
+  in.neighbour_count = 1;
+  in.neighbours[0] = {1.0, control::AgentState{}, 0, true};
+  in.leader = {1.0, control::AgentState{}, 0, true};
+  double sink = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    in.now = k * 1'000'000LL;
+    in.neighbours[0].sent = in.now - 30'000'000LL;
+    sink += ntsm.step(in).tau.sum() + antsm.step(in).tau.sum();
+  }
+  EXPECT_TRUE(std::isfinite(sink));
 }
 
 }  // namespace
