@@ -16,6 +16,8 @@ else()
 endif()
 option(ANTSM_HOST "Build the host-only parts: HAL backends, SIL, tools and tests" ${antsm_host_default})
 set(ANTSM_SANITIZERS "" CACHE STRING "Sanitizers for host code, e.g. address,undefined")
+option(ANTSM_SCENARIO_SPECS "Build the Catch2 scenario specs (full SIL runs)" ON)
+option(ANTSM_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/toolchain/cmake")
 include(AntsmCompileOptions)

@@ -7,8 +7,11 @@ target_link_libraries(antsm_test_support INTERFACE GTest::gtest GTest::gtest_mai
 
 add_subdirectory(unit)
 add_subdirectory(component)
-add_subdirectory(scenarios)
+if(ANTSM_SCENARIO_SPECS)
+  add_subdirectory(scenarios)
+endif()
 
+if(ANTSM_BENCHMARKS)
 # Benchmarks: built with the tests so they never rot; ctest runs each once, briefly, as a
 # smoke test (label bench). Figures for BENCHMARKS.md come from `make bench`.
 find_package(benchmark REQUIRED)
@@ -27,6 +30,7 @@ target_link_libraries(antsm_bench_sil PRIVATE antsm_sil benchmark::benchmark ant
 add_test(NAME bench_sil_smoke COMMAND antsm_bench_sil --benchmark_min_time=0.001
          --benchmark_filter=BM_SilOmniGroup/arms:1/physics_hz:1000)
 set_tests_properties(bench_sil_smoke PROPERTIES LABELS "bench")
+endif()
 
 # House rules of DESIGN.md that a compiler does not check.
 add_test(NAME firmware_layering COMMAND "${PROJECT_SOURCE_DIR}/scripts/check_layers.sh" "${PROJECT_SOURCE_DIR}")

@@ -13,3 +13,10 @@ target_compile_definitions(antsm_component_tests PRIVATE ANTSM_SOURCE_DIR="${PRO
 target_link_libraries(antsm_component_tests PRIVATE antsm_sil antsm_test_support antsm_warnings
                       antsm_sanitizers)
 gtest_discover_tests(antsm_component_tests PROPERTIES LABELS "component" DISCOVERY_TIMEOUT 60)
+
+# Separate binary: it replaces the global allocation functions to count them.
+add_executable(antsm_sil_no_step_allocation_test test_sil_no_step_allocation.cpp)
+target_compile_definitions(antsm_sil_no_step_allocation_test PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(antsm_sil_no_step_allocation_test PRIVATE antsm_sil antsm_test_support
+                      antsm_warnings antsm_sanitizers)
+gtest_discover_tests(antsm_sil_no_step_allocation_test PROPERTIES LABELS "component")
