@@ -60,6 +60,83 @@ std::string slug(const std::string& text) {
   return out.empty() ? "case" : out;
 }
 
+namespace {
+
+std::vector<std::string> case_groups(const Scenario& base) {
+  std::vector<std::string> groups;
+  for (const auto& c : base.cases) {
+    if (std::find(groups.begin(), groups.end(), c.group) == groups.end()) {
+      groups.push_back(c.group);
+    }
+  }
+  return groups;
+}
+
+/// True when any case of `group` carries a thesis value for `metric`: that metric then gets a
+/// "thesis" column next to the measured ones.
+bool group_has_reference(const Scenario& base, const std::string& group,
+                         const std::string& metric) {
+  return std::any_of(base.cases.begin(), base.cases.end(), [&](const CaseSpec& c) {
+    return c.group == group && reference(c, metric) != nullptr;
+  });
+}
+
+void write_group_header(std::ostringstream& m, const Scenario& base, const std::string& group,
+                        const std::vector<std::string>& metrics) {
+  m << "| case |";
+  std::size_t cols = 1;
+  for (const auto& metric : metrics) {
+    if (group_has_reference(base, group, metric)) {
+      m << " " << metric << " thesis |";
+      ++cols;
+    }
+    for (const auto& a : base.report.agents) {
+      m << " " << metric << " " << a << " |";
+      ++cols;
+    }
+  }
+  m << "\n|";
+  for (std::size_t k = 0; k < cols; ++k) {
+    m << " --- |";
+  }
+  m << "\n";
+}
+
+void write_case_row(std::ostringstream& m, const Scenario& base, const CaseSpec& c,
+                    const CaseResult& r, const std::vector<std::string>& metrics) {
+  m << "| [" << c.name << "](" << r.dir.generic_string() << "/report.md) |";
+  for (const auto& metric : metrics) {
+    if (group_has_reference(base, c.group, metric)) {
+      const ThesisReference* ref = reference(c, metric);
+      m << " " << (ref != nullptr ? num(ref->value) : "") << " |";
+    }
+    for (const auto& a : base.report.agents) {
+      m << " " << value(r, "agents." + a + "." + metric) << " |";
+    }
+  }
+  m << "\n";
+}
+
+void write_group_table(std::ostringstream& m, const Scenario& base,
+                       const std::vector<CaseResult>& results, const std::string& group) {
+  if (!group.empty()) {
+    m << "## " << group << "\n\n";
+  }
+  const auto first = std::find_if(base.cases.begin(), base.cases.end(),
+                                  [&](const CaseSpec& c) { return c.group == group; });
+  const std::vector<std::string>& metrics =
+      first->metrics.empty() ? base.report.metrics : first->metrics;
+  write_group_header(m, base, group, metrics);
+  for (std::size_t i = 0; i < base.cases.size(); ++i) {
+    if (base.cases[i].group == group) {
+      write_case_row(m, base, base.cases[i], results[i], metrics);
+    }
+  }
+  m << "\n";
+}
+
+}  // namespace
+
 std::string case_report_markdown(const Scenario& base, const std::vector<CaseResult>& results) {
   std::ostringstream m;
   m << "# " << base.name << "\n\n";
@@ -75,64 +152,8 @@ std::string case_report_markdown(const Scenario& base, const std::vector<CaseRes
   if (!base.report.note.empty()) {
     m << base.report.note << "\n\n";
   }
-  std::vector<std::string> groups;
-  for (const auto& c : base.cases) {
-    if (std::find(groups.begin(), groups.end(), c.group) == groups.end()) {
-      groups.push_back(c.group);
-    }
-  }
-  for (const auto& g : groups) {
-    if (!g.empty()) {
-      m << "## " << g << "\n\n";
-    }
-    const auto first = std::find_if(base.cases.begin(), base.cases.end(),
-                                    [&](const CaseSpec& c) { return c.group == g; });
-    const std::vector<std::string>& metrics =
-        first->metrics.empty() ? base.report.metrics : first->metrics;
-    m << "| case |";
-    std::size_t cols = 1;
-    for (const auto& metric : metrics) {
-      bool has_ref = false;
-      for (const auto& c : base.cases) {
-        has_ref = has_ref || (c.group == g && reference(c, metric) != nullptr);
-      }
-      if (has_ref) {
-        m << " " << metric << " thesis |";
-        ++cols;
-      }
-      for (const auto& a : base.report.agents) {
-        m << " " << metric << " " << a << " |";
-        ++cols;
-      }
-    }
-    m << "\n|";
-    for (std::size_t k = 0; k < cols; ++k) {
-      m << " --- |";
-    }
-    m << "\n";
-    for (std::size_t i = 0; i < base.cases.size(); ++i) {
-      const CaseSpec& c = base.cases[i];
-      if (c.group != g) {
-        continue;
-      }
-      const CaseResult& r = results[i];
-      m << "| [" << c.name << "](" << r.dir.generic_string() << "/report.md) |";
-      for (const auto& metric : metrics) {
-        bool has_ref = false;
-        for (const auto& other : base.cases) {
-          has_ref = has_ref || (other.group == g && reference(other, metric) != nullptr);
-        }
-        if (has_ref) {
-          const ThesisReference* ref = reference(c, metric);
-          m << " " << (ref != nullptr ? num(ref->value) : "") << " |";
-        }
-        for (const auto& a : base.report.agents) {
-          m << " " << value(r, "agents." + a + "." + metric) << " |";
-        }
-      }
-      m << "\n";
-    }
-    m << "\n";
+  for (const auto& g : case_groups(base)) {
+    write_group_table(m, base, results, g);
   }
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (!results[i].ok) {

@@ -20,7 +20,7 @@ int read_alpha(TableReader& r) {
       num = std::stoi(text.substr(0, slash));
       den = slash == std::string::npos ? 0 : std::stoi(text.substr(slash + 1));
     } catch (const std::exception&) {
-      r.fail("alpha", "= \"" + text + "\" is not a ratio like \"7/5\"");
+      r.fail("alpha", "= \"" + text + R"(" is not a ratio like "7/5")");
     }
     const auto e = math::NtsmExponent::from_ratio(num, den);
     if (!e) {
@@ -75,7 +75,7 @@ ControllerSpec read_controller(TableReader r) {
                    : 3;
   if (adaptive && c.task_dim != 3) {
     r.fail("task_space",
-           "= \"full_pose\": the adaptive NTSM of chapter 5 is translational (\"position\")");
+           R"(= "full_pose": the adaptive NTSM of chapter 5 is translational ("position"))");
   }
   const std::string fb =
       r.choice_or("feedback", adaptive ? "mixed_inexact" : "mixed",
@@ -87,7 +87,7 @@ ControllerSpec read_controller(TableReader r) {
   if (adaptive && c.feedback != control::FeedbackType::kMixedInexact) {
     r.fail("feedback",
            "= \"" + fb +
-               "\": the adaptive NTSM uses the inexact self-delay (5.3)-(5.4): \"mixed_inexact\"");
+               R"(": the adaptive NTSM uses the inexact self-delay (5.3)-(5.4): "mixed_inexact")");
   }
   c.alpha_h = read_alpha(r);
   c.beta = r.number_or("beta", 1.0, Range{1e-6, 1e6});

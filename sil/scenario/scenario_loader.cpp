@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 namespace antsm::sil {
@@ -378,6 +379,67 @@ void cross_check(Scenario& s, TableReader& root) {
   (void)root;
 }
 
+void read_run(TableReader r, Scenario& s) {
+  s.name = r.string("name");
+  s.description = r.string_or("description", "");
+  s.thesis_section = r.string_or("thesis", "");
+  s.duration_s = r.number("duration_s", Range{1e-3, 86400.0, "s"});
+  s.seed = static_cast<std::uint64_t>(
+      r.integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+  s.control_period_s = r.number_or("control_period_s", 1e-3, Range{1e-5, 0.1, "s"});
+  s.physics_step_s = r.number_or("physics_step_s", 1e-4, Range{1e-6, 0.1, "s"});
+  r.finish();
+}
+
+void read_output(std::optional<TableReader> r, Scenario& s) {
+  s.metrics_to_s = s.duration_s;
+  s.record_period_s = s.control_period_s;
+  if (!r) {
+    return;
+  }
+  s.record_period_s = r->number_or("record_period_s", s.control_period_s, Range{1e-5, 10.0, "s"});
+  s.metrics_from_s = r->number_or("metrics_from_s", 0.0, Range{0.0, s.duration_s, "s"});
+  s.metrics_to_s = r->number_or("metrics_to_s", s.duration_s, Range{0.0, s.duration_s, "s"});
+  s.plots = r->boolean_or("plots", true);
+  s.convergence_fraction =
+      r->number_or("convergence_fraction", s.convergence_fraction, Range{1e-6, 1.0});
+  const std::string axis = r->choice_or("transition_axis", "none", {"none", "x", "y", "z"});
+  s.transition_axis = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
+  s.transition_split_s = r->number_or("transition_split_s", 0.0, Range{0.0, 1e6, "s"});
+  r->finish();
+}
+
+// [[reference]], [[case]], [[case_grid]] and [report].
+void read_cases_and_report(TableReader& root, Scenario& s) {
+  if (root.has("reference")) {
+    s.references = read_references(root.tables("reference"));
+  }
+  if (root.has("case")) {
+    s.cases = read_cases(root.tables("case"));
+  }
+  if (root.has("case_grid")) {
+    for (auto& g : root.tables("case_grid")) {
+      auto expanded = expand_case_grid(g);
+      s.cases.insert(s.cases.end(), expanded.begin(), expanded.end());
+    }
+  }
+  root.known({"reference", "case", "case_grid"});
+  if (auto r = root.optional_table("report")) {
+    s.report.agents = r->strings_or("agents", {});
+    s.report.metrics = r->strings_or("metrics", {});
+    s.report.note = r->string_or("note", "");
+    r->finish();
+  }
+  if (s.report.agents.empty()) {
+    for (const auto& a : s.arms) {
+      s.report.agents.push_back(a.name);
+    }
+  }
+  if (s.report.metrics.empty()) {
+    s.report.metrics = {"error.mean", "error.median", "error.q1", "error.q3", "error.outliers"};
+  }
+}
+
 }  // namespace
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
@@ -394,33 +456,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     constants = c->constants();
     c->finish();
   }
-  {
-    TableReader r = root.table("scenario");
-    s.name = r.string("name");
-    s.description = r.string_or("description", "");
-    s.thesis_section = r.string_or("thesis", "");
-    s.duration_s = r.number("duration_s", Range{1e-3, 86400.0, "s"});
-    s.seed = static_cast<std::uint64_t>(
-        r.integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
-    s.control_period_s = r.number_or("control_period_s", 1e-3, Range{1e-5, 0.1, "s"});
-    s.physics_step_s = r.number_or("physics_step_s", 1e-4, Range{1e-6, 0.1, "s"});
-    r.finish();
-  }
-  s.metrics_to_s = s.duration_s;
-  if (auto r = root.optional_table("output")) {
-    s.record_period_s = r->number_or("record_period_s", s.control_period_s, Range{1e-5, 10.0, "s"});
-    s.metrics_from_s = r->number_or("metrics_from_s", 0.0, Range{0.0, s.duration_s, "s"});
-    s.metrics_to_s = r->number_or("metrics_to_s", s.duration_s, Range{0.0, s.duration_s, "s"});
-    s.plots = r->boolean_or("plots", true);
-    s.convergence_fraction =
-        r->number_or("convergence_fraction", s.convergence_fraction, Range{1e-6, 1.0});
-    const std::string axis = r->choice_or("transition_axis", "none", {"none", "x", "y", "z"});
-    s.transition_axis = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
-    s.transition_split_s = r->number_or("transition_split_s", 0.0, Range{0.0, 1e6, "s"});
-    r->finish();
-  } else {
-    s.record_period_s = s.control_period_s;
-  }
+  read_run(root.table("scenario"), s);
+  read_output(root.optional_table("output"), s);
   s.leader = read_leader(root.table("leader"), constants);
   auto arms = root.tables("arm");
   for (std::size_t i = 0; i < arms.size(); ++i) {
@@ -428,38 +465,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   }
   s.network = read_network(root.table("network"), path);
   s.controller = read_controller(root.table("controller"));
-  if (root.has("reference")) {
-    s.references = read_references(root.tables("reference"));
-  } else {
-    root.known({"reference"});
-  }
-  if (root.has("case")) {
-    s.cases = read_cases(root.tables("case"));
-  } else {
-    root.known({"case"});
-  }
-  if (root.has("case_grid")) {
-    for (auto& g : root.tables("case_grid")) {
-      auto expanded = expand_case_grid(g);
-      s.cases.insert(s.cases.end(), expanded.begin(), expanded.end());
-    }
-  } else {
-    root.known({"case_grid"});
-  }
-  if (auto r = root.optional_table("report")) {
-    s.report.agents = r->strings_or("agents", {});
-    s.report.metrics = r->strings_or("metrics", {});
-    s.report.note = r->string_or("note", "");
-    r->finish();
-  }
-  if (s.report.agents.empty()) {
-    for (const auto& a : s.arms) {
-      s.report.agents.push_back(a.name);
-    }
-  }
-  if (s.report.metrics.empty()) {
-    s.report.metrics = {"error.mean", "error.median", "error.q1", "error.q3", "error.outliers"};
-  }
+  read_cases_and_report(root, s);
   root.finish();
   cross_check(s, root);
   return s;

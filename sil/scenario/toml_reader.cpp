@@ -393,7 +393,7 @@ void apply_override(toml::table& root, const std::string& assignment) {
     throw ScenarioError("--set " + assignment +
                         ": expected key=value, e.g. network.delay.mean_s=0.1");
   }
-  const auto trim = [](std::string v) {
+  const auto trim = [](const std::string& v) {
     const auto b = v.find_first_not_of(" \t");
     const auto e = v.find_last_not_of(" \t");
     return b == std::string::npos ? std::string() : v.substr(b, e - b + 1);

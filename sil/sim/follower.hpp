@@ -250,8 +250,8 @@ class Follower final : public FollowerBase {
     }
   }
 
-  void run_law(std::monostate&, TimeNs, const LeaderTrajectory&, const JointVector&,
-               const JointVector&) {}
+  void run_law(std::monostate& /*none*/, TimeNs /*now*/, const LeaderTrajectory& /*leader*/,
+               const JointVector& /*q*/, const JointVector& /*qd*/) {}
 
   void run_law(control::JointPd<A>& pd, TimeNs now, const LeaderTrajectory& leader,
                const JointVector& q, const JointVector& qd) {
@@ -262,7 +262,7 @@ class Follower final : public FollowerBase {
     publish(q, qd);
   }
 
-  void run_law(control::ConsensusPd<A>& cpd, TimeNs now, const LeaderTrajectory&,
+  void run_law(control::ConsensusPd<A>& cpd, TimeNs now, const LeaderTrajectory& /*leader*/,
                const JointVector& q, const JointVector& qd) {
     const auto out = cpd.step(input(now, q, qd));
     tau_ = out.tau;
@@ -271,7 +271,7 @@ class Follower final : public FollowerBase {
   }
 
   template <typename Law>
-  void run_law(Law& law, TimeNs now, const LeaderTrajectory&, const JointVector& q,
+  void run_law(Law& law, TimeNs now, const LeaderTrajectory& /*leader*/, const JointVector& q,
                const JointVector& qd) {
     const auto out = law.step(input(now, q, qd));
     tau_ = out.tau;
