@@ -76,7 +76,7 @@ class AdaptiveNtsm {
     out.regressor =
         model::uncertainty_regressor<K>(Vec<double, K>(tj.pose.template head<K>()),
                                         Vec<double, K>(tj.pose_rate.template head<K>()));
-    out.inertia_pinv_norm = task_inertia_pinv_norm(dyn, tj);
+    out.inertia_pinv_norm = task_inertia_pinv_norm<A, K>(dyn, tj);
     out.bounds = compensatory_bounds<K>(f);
     if (!(f.weight > 0.0)) {
       out.waiting = true;
@@ -103,21 +103,6 @@ class AdaptiveNtsm {
   const AdaptiveNtsmConfig& config() const { return config_; }
 
  private:
-  // ||J M^-1 J^T||_1, the induced 1-norm (largest absolute column sum).
-  static double task_inertia_pinv_norm(const model::DynamicsTerms<kDof>& dyn,
-                                       const TaskJacobian<A, K>& tj) {
-    const math::Ldlt<kDof> m(dyn.inertia);
-    if (!m.ok()) {
-      return 0.0;
-    }
-    Mat<double, kDof, K> minv_jt;
-    for (int c = 0; c < K; ++c) {
-      minv_jt.col(c) = m.solve(tj.j.row(c).transpose());
-    }
-    const Mat<double, K, K> mp = tj.j * minv_jt;
-    return mp.cwiseAbs().colwise().sum().maxCoeff();
-  }
-
   void law(const FeedbackSignals<K>& f, const model::DynamicsTerms<kDof>& dyn,
            const TaskJacobian<A, K>& tj, const JointVector& qd, double dt, Output& out) {
     const math::NtsmExponent& a = config_.alpha;

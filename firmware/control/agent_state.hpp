@@ -23,6 +23,8 @@ struct AgentState {
   double theta_hat = 0.0;
   double regressor = 0.0;
   double inertia_pinv_norm = 0.0;
+  // §4.3.3: the sender's mechanical energy index varpi in [0, 1] (4.35); 1 = nothing stored.
+  double energy_index = 1.0;
 
   Vec3 position() const { return pose.head<3>(); }
   Vec3 velocity() const { return pose_rate.head<3>(); }

@@ -8,6 +8,12 @@
 // where W = sum a_ij + b_i, the rational powers follow ntsm_power.hpp (the zero rule of
 // (4.18) included) and sgn may be the saturation (4.22). With feedback without self-delay or
 // with exact self-delay e_c_dot = 0 and the law reduces to the one for those signals.
+// With estimated states (§4.3.4) the law (4.39) adds, inside the braces, the term
+//   -W C_bar_x L M^M+ sgn(s)
+// for the velocity-estimation error bound L >= ||p_hat_dot - p_dot||_1 and M^M+ >= ||M_x^+||_1
+// (C_bar_x the task-space Coriolis matrix of Property 3.8); it is active when
+// velocity_error_bound > 0. The neighbour weights are the Omega_j of neighbour_selection.hpp
+// when the caller applies a selection to the input.
 // Statically sized; no allocation; non-finite inputs command zero torque and are reported.
 #pragma once
 
@@ -21,6 +27,7 @@
 #include "firmware/control/task_space_law.hpp"
 #include "firmware/control/torque_limit.hpp"
 #include "firmware/math/ntsm_power.hpp"
+#include "firmware/model/task_space_dynamics.hpp"
 
 #include <utility>
 
@@ -32,7 +39,8 @@ struct NtsmConfig {
   double beta = 1.0;
   SwitchingGain kappa{};
   Switching switching{};
-  TimeNs nominal_delay = 0;  // T_bar, for FeedbackType::kMixedInexact
+  TimeNs nominal_delay = 0;           // T_bar, for FeedbackType::kMixedInexact
+  double velocity_error_bound = 0.0;  // L of (4.39), m/s (0: the term is off)
 };
 
 template <int K, int N>
@@ -87,11 +95,13 @@ class Ntsm {
       out.e_p = f.e_p;
       out.e_v = f.e_v;
       out.s = f.e_p + config_.beta * a.pow_alpha(f.e_v);  // (4.17)
-      const Vec<double, K> acc =
-          (-a.pow_two_minus_alpha(f.e_v) / ab +
-           (f.weight / ab) * a.pow_one_minus_alpha(f.e_v).cwiseProduct(f.e_c_dot) +
-           f.neighbour_accel - out.kappa * config_.switching(out.s)) /
-          f.weight;  // (4.18), the braces over W
+      Vec<double, K> acc = (-a.pow_two_minus_alpha(f.e_v) / ab +
+                            (f.weight / ab) * a.pow_one_minus_alpha(f.e_v).cwiseProduct(f.e_c_dot) +
+                            f.neighbour_accel - out.kappa * config_.switching(out.s)) /
+                           f.weight;  // (4.18), the braces over W
+      if (config_.velocity_error_bound > 0.0) {
+        acc -= estimation_error_term(in, dyn, tj, out.s);  // (4.39): W (...) / W
+      }
       const JointCommand<kDof> cmd = torque_for_task_acceleration<A, K>(dyn, tj, in.qd, acc);
       out.tau = cmd.tau;
       out.singular = cmd.singular;
@@ -113,6 +123,17 @@ class Ntsm {
     }
     out.published =
         published_state<A>(dyn, tj.pose, tj.pose_rate, tj.analytic, tj.analytic_dot, qd, out.tau);
+  }
+
+  // C_bar_x L M^M+ sgn(s) of (4.39).
+  Vec<double, K> estimation_error_term(const FollowerInput<kDof>& in,
+                                       const model::DynamicsTerms<kDof>& dyn,
+                                       const TaskJacobian<A, K>& tj,
+                                       const Vec<double, K>& s) const {
+    const auto tsd = model::task_space_dynamics<K, kDof>(dyn.inertia, model_.coriolis(in.q, in.qd),
+                                                         dyn.gravity, tj.j, tj.j_dot);
+    const double m_pinv = task_inertia_pinv_norm<A, K>(dyn, tj);
+    return config_.velocity_error_bound * m_pinv * (tsd.coriolis * config_.switching(s));
   }
 
   A model_;

@@ -7,6 +7,7 @@
 // singularity J+ is the damped inverse of pseudo_inverse.hpp and the result says so.
 #pragma once
 
+#include "firmware/math/ldlt.hpp"
 #include "firmware/math/pseudo_inverse.hpp"
 #include "firmware/model/analytic_jacobian.hpp"
 #include "firmware/model/arm_model.hpp"
@@ -61,6 +62,24 @@ JointCommand<A::kDof> torque_for_task_acceleration(const model::DynamicsTerms<A:
   c.singular = pinv.singular || !pinv.valid;
   c.tau = d.inertia * (pinv.inverse * (a - t.j_dot * qd)) + d.coriolis_qd + d.gravity;
   return c;
+}
+
+// M^M+ of (4.39) and (5.12): ||M_x^+||_1 = ||J M^-1 J^T||_1 (the induced 1-norm, largest
+// absolute column sum), with M_x^+ = J M^-1 J^T the pseudo-inverse of the task inertia.
+// Returns 0 if M is not positive definite.
+template <model::ArmModel A, int K>
+double task_inertia_pinv_norm(const model::DynamicsTerms<A::kDof>& dyn,
+                              const TaskJacobian<A, K>& tj) {
+  const math::Ldlt<A::kDof> m(dyn.inertia);
+  if (!m.ok()) {
+    return 0.0;
+  }
+  Mat<double, A::kDof, K> minv_jt;
+  for (int c = 0; c < K; ++c) {
+    minv_jt.col(c) = m.solve(tj.j.row(c).transpose());
+  }
+  const Mat<double, K, K> mp = tj.j * minv_jt;
+  return mp.cwiseAbs().colwise().sum().maxCoeff();
 }
 
 }  // namespace antsm::control

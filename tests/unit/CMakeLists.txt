@@ -25,6 +25,11 @@ set(antsm_unit_sources
   test_mixed_feedback.cpp
   test_task_space_law.cpp
   test_ntsm.cpp
+  test_unscented_weights.cpp
+  test_cd_ukf.cpp
+  test_inverse_wishart.cpp
+  test_energy_index.cpp
+  test_neighbour_selection.cpp
 )
 add_executable(antsm_unit_tests ${antsm_unit_sources})
 target_link_libraries(antsm_unit_tests PRIVATE antsm::firmware antsm_test_support antsm_warnings

@@ -3,7 +3,10 @@
 // (an Eigen allocation asserts) and every global operator new counted.
 #include "firmware/control/adaptive_ntsm.hpp"
 #include "firmware/control/joint_pd.hpp"
+#include "firmware/control/neighbour_selection.hpp"
 #include "firmware/control/ntsm.hpp"
+#include "firmware/estimation/energy_index.hpp"
+#include "firmware/estimation/joint_state_estimator.hpp"
 #include "firmware/math/delay_line.hpp"
 #include "firmware/math/filtered_differentiator.hpp"
 #include "firmware/math/ntsm_power.hpp"
@@ -175,6 +178,42 @@ TEST_F(NoHeap, SynchronisationControlSteps) {
     in.now = k * 1'000'000LL;
     in.neighbours[0].sent = in.now - 30'000'000LL;
     sink += ntsm.step(in).tau.sum() + antsm.step(in).tau.sum();
+  }
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+TEST_F(NoHeap, EstimationAndSelectionSteps) {
+  // CD-UKF periods with noise estimation, the energy index, Theorem 4.2 and the NTSM of
+  // (4.39) with its estimation-error term, as one arm controller of §4.3 runs them.
+  estimation::JointEstimatorConfig<3> c;
+  c.substeps = 2;
+  c.process_intensity << 0.01, 0.01, 0.01, 0.0, 0.0, 0.0;
+  c.adapt_process_noise = true;
+  static estimation::JointStateEstimator<model::PhantomOmni> est(model::PhantomOmni(), c);
+  static estimation::EnergyIndex<3> energy(estimation::EnergyIndexConfig<3>{});
+  control::NtsmConfig nc;
+  nc.feedback = control::FeedbackType::kNoSelfDelay;
+  nc.velocity_error_bound = 0.01;
+  static control::Ntsm<model::PhantomOmni, 3> ntsm(model::PhantomOmni(), nc);
+  static control::NeighbourSelector sel(control::SelectionConfig{});
+  control::FollowerInput<3> in;
+  in.neighbour_count = 2;
+  in.neighbours[0] = {1.0, control::AgentState{}, 0, true};
+  in.neighbours[1] = {1.0, control::AgentState{}, 0, true};
+  in.neighbours[1].state.energy_index = 0.2;
+  in.leader = {1.0, control::AgentState{}, 0, true};
+  Vec3 tau = Vec3::Zero();
+  double sink = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    in.now = k * 1'000'000LL;
+    est.step(Vec3(0.1, 0.8, -1.2) + 1e-3 * Vec3(k % 7, k % 5, k % 3), tau);
+    in.q = est.position();
+    in.qd = est.velocity();
+    energy.accumulate(in.now, in.qd, tau, 1e-3);
+    control::FollowerInput<3> gated = in;
+    sel.apply(gated);
+    tau = ntsm.step(gated).tau;
+    sink += tau.sum() + energy.index();
   }
   EXPECT_TRUE(std::isfinite(sink));
 }

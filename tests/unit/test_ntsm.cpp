@@ -111,6 +111,45 @@ TEST(Ntsm, TorqueIsClippedToTheDeviceLimits) {
           .all());
 }
 
+TEST(Ntsm, EstimationErrorTermOf439) {
+  // (4.39) adds -W C_bar_x L M^M+ sgn(s) inside the braces. Against the same law without it,
+  // the torque differs by M J+ (-L M^M+ C_x sat(s)) (tau = M J+ (a - J_dot q_dot) + C q_dot
+  // + G with a the braces over W), with C_x and ||M_x^+||_1 = ||J M^-1 J^T||_1 computed here
+  // from the model by Property 3.8.
+  const model::PhantomOmni omni;
+  NtsmConfig c;
+  c.feedback = FeedbackType::kNoSelfDelay;
+  c.kappa.kappa0 = 0.5;
+  c.switching.kind = SwitchingKind::kSaturation;
+  c.switching.delta = 10.0;  // inside the layer: sat(s) = (||s||_1 / Delta) sgn(s), (4.22)
+  Ntsm<model::PhantomOmni, 3> plain(omni, c);
+  c.velocity_error_bound = 0.02;
+  Ntsm<model::PhantomOmni, 3> with_term(omni, c);
+  FollowerInput<3> in;
+  in.q = Vec3(0.1, 0.8, -1.3);
+  in.qd = Vec3(0.3, -0.2, 0.4);
+  AgentState target;
+  target.pose.head<3>() = omni.forward_kinematics(in.q).p + Vec3(0.004, -0.003, 0.002);
+  in.leader = {1.0, target, 0, true};
+  const auto a = plain.step(in);
+  const auto b = with_term.step(in);
+  ASSERT_EQ(a.status, StepStatus::kOk);
+  ASSERT_EQ(b.status, StepStatus::kOk);
+  const Mat3 j = omni.geometric_jacobian(in.q).topRows<3>();
+  const Mat3 jd = omni.geometric_jacobian_derivative(in.q, in.qd).topRows<3>();
+  const Mat3 m = omni.inertia(in.q);
+  const Mat3 ji = j.inverse();
+  const Mat3 cx =
+      ji.transpose() * omni.coriolis(in.q, in.qd) * ji - ji.transpose() * m * ji * jd * ji;
+  const Mat3 mx_inv = j * m.inverse() * j.transpose();
+  const double m_pinv = mx_inv.cwiseAbs().colwise().sum().maxCoeff();
+  const Vec3 sat = (a.s.lpNorm<1>() / 10.0) * a.s.cwiseSign();
+  const Vec3 extra = -0.02 * m_pinv * cx * sat;
+  const Vec3 expected = m * ji * extra;
+  EXPECT_LT((b.tau - a.tau - expected).norm(), 1e-9 * (1.0 + expected.norm()));
+  EXPECT_GT(expected.norm(), 1e-6);  // the term is not negligible in this state
+}
+
 TEST(AdaptiveNtsm, ConvergesUnderHalfModelUncertainty) {
   // Chapter 5's premise: the true arm is twice the nominal model (Delta = true / 2); the
   // adaptive law (5.17) raises Theta_hat until the switching term dominates rho.
