@@ -105,6 +105,14 @@ class ArmPlant {
     return !diverged_;
   }
 
+  // Adds a process-noise increment to the joint angles (the Brownian position noise of
+  // §4.3.5, drawn by the caller once per control period).
+  void perturb_position(const JointVector& dq) {
+    if (dq.allFinite()) {
+      x_.template head<kDof>() += dq;
+    }
+  }
+
   JointVector q() const { return x_.template head<kDof>(); }
   JointVector qd() const { return x_.template tail<kDof>(); }
   const JointVector& bristle_deflection() const { return z_; }

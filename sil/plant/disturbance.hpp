@@ -1,7 +1,8 @@
 // Bounded external joint-torque disturbance tau_d of (3.25), seedable: none, sinusoid
 // (amplitude, frequency and phase per joint), or band-limited random (white noise through a
 // first-order low-pass of the given bandwidth, then clipped to the bound). Sampled once per
-// control period and held, so it does not depend on the physics step.
+// control period and held, so it does not depend on the physics step. Active only inside
+// [from_s, to_s) (default: always), for a burst such as a bump or a loose cable.
 #pragma once
 
 #include "firmware/math/types.hpp"
@@ -22,6 +23,8 @@ struct DisturbanceSpec {
   double frequency_hz = 0.0;                          // sinusoid
   Vec<double, N> phase = Vec<double, N>::Zero();      // rad, sinusoid
   double bandwidth_hz = 1.0;                          // random
+  double from_s = 0.0;                                // active window
+  double to_s = 1e300;
 };
 
 template <int N>
@@ -34,6 +37,9 @@ class Disturbance {
         gain_(std::sqrt(1.0 - a_ * a_)) {}  // unit standard deviation before clipping
 
   Vec<double, N> sample(double t_s) {
+    if (t_s < spec_.from_s || t_s >= spec_.to_s) {
+      return Vec<double, N>::Zero();
+    }
     switch (spec_.kind) {
       case DisturbanceKind::kNone:
         break;

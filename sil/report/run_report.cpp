@@ -5,6 +5,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -63,6 +64,10 @@ std::map<std::string, double> summary_values(const Scenario& sc, const RunResult
     v[p + "error.max"] = a.error.max;
     v[p + "error.outliers"] = static_cast<double>(a.error.outliers);
     v[p + "error.final"] = a.final_error;
+    v[p + "error_x.mean"] = a.error_x.mean;
+    v[p + "error_x.stddev"] = a.error_x.stddev;
+    v[p + "error_x.median"] = a.error_x.median;
+    v[p + "error_x.max"] = a.error_x.max;
     v[p + "lag_s"] = a.lag_s;
     v[p + "convergence_s"] = a.convergence_s;
     if (sc.transition_axis >= 0) {
@@ -81,6 +86,23 @@ std::map<std::string, double> summary_values(const Scenario& sc, const RunResult
     v[p + "saturated_fraction"] = a.saturated_fraction;
     for (int k = 0; k < 3; ++k) {
       v[p + "max_abs_torque." + std::to_string(k + 1)] = a.max_abs_torque(k);
+    }
+    if (a.energy_index.n > 0) {
+      v[p + "energy_index.mean"] = a.energy_index.mean;
+      v[p + "energy_index.min"] = a.energy_index.min;
+      v[p + "selected_fraction"] = a.selected_fraction;
+    }
+    if (a.estimated) {
+      for (int k = 0; k < 3; ++k) {
+        const std::string j = std::to_string(k + 1);
+        v[p + "noise.R" + j + ".true"] = a.measurement_variance_true(k);
+        v[p + "noise.R" + j + ".estimate"] = a.measurement_variance_estimate(k);
+        v[p + "noise.Vq" + j + ".true"] = a.position_intensity_true(k);
+        v[p + "noise.Vq" + j + ".estimate"] = a.position_intensity_estimate(k);
+      }
+      v[p + "ukf.velocity_error_rms"] = a.velocity_error_rms;
+      v[p + "ukf.covariance_repairs"] = a.covariance_repairs;
+      v[p + "ukf.covariance_resets"] = a.covariance_resets;
     }
   }
   v["agents.all.error.mean"] = r.pooled_error.mean;
@@ -178,6 +200,42 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
   return s.str();
 }
 
+namespace {
+
+// §4.3: noise estimates against the truth, velocity estimation, energy index, selection.
+void write_estimation_section(std::ostream& m, const RunResult& r) {
+  const bool any = std::any_of(r.agents.begin(), r.agents.end(), [](const AgentResult& a) {
+    return a.estimated || a.energy_index.n > 0;
+  });
+  if (!any) {
+    return;
+  }
+  m << "\n## Estimation and neighbour selection (§4.3)\n\n"
+    << "| agent | R true (rad^2) | R estimate (rad^2) | V_q true / estimate (rad^2/s) | velocity "
+       "error RMS (rad/s) | P repairs / resets | energy index mean / min | neighbours used |\n"
+    << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  const auto triple = [](const Vec3& v) { return sci(v(0)) + ", " + sci(v(1)) + ", " + sci(v(2)); };
+  for (const auto& a : r.agents) {
+    m << "| " << a.name << " | ";
+    if (a.estimated) {
+      m << triple(a.measurement_variance_true) << " | " << triple(a.measurement_variance_estimate)
+        << " | " << triple(a.position_intensity_true) << " / "
+        << triple(a.position_intensity_estimate) << " | " << sci(a.velocity_error_rms) << " | "
+        << a.covariance_repairs << " / " << a.covariance_resets << " | ";
+    } else {
+      m << "- | - | - | - | - | ";
+    }
+    if (a.energy_index.n > 0) {
+      m << fixed(a.energy_index.mean, 3) << " / " << fixed(a.energy_index.min, 3) << " | "
+        << fixed(100.0 * a.selected_fraction, 1) << "% |\n";
+    } else {
+      m << "- | - |\n";
+    }
+  }
+}
+
+}  // namespace
+
 std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_plots) {
   std::ostringstream m;
   m << "# " << sc.name << "\n\n";
@@ -225,6 +283,7 @@ std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_pl
       m << "\n**" << a.name << " diverged** (non-finite plant state).\n\n";
     }
   }
+  write_estimation_section(m, r);
   m << "\n## Network\n\nGraph: leader globally reachable: "
     << yes(r.graph.leader_globally_reachable)
     << "; followers strongly connected: " << yes(r.graph.followers_strongly_connected)
@@ -243,10 +302,100 @@ std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_pl
   if (with_plots) {
     m << "\n## Plots\n\n![tracking](tracking.png)\n\n![errors](errors.png)\n\n"
       << "![torques](torques.png)\n\n![network](network.png)\n";
+    if (sc.controller.estimator.enabled) {
+      m << "\n![estimation](estimation.png)\n";
+    }
+    if (!sc.controller.energy.damping.empty()) {
+      m << "\n![energy](energy.png)\n";
+    }
   }
   m << "\nFiles: `timeseries.csv` (time series), `summary.json` (all figures above).\n";
   return m.str();
 }
+
+namespace {
+
+using Columns = std::vector<std::string>;
+
+// The columns of the table that end in suffix (and start with prefix).
+Columns with_suffix(const Columns& cols, const std::string& suffix,
+                    const std::string& prefix = "") {
+  Columns out;
+  for (const auto& c : cols) {
+    if (c.size() > suffix.size() &&
+        c.compare(c.size() - suffix.size(), suffix.size(), suffix) == 0 &&
+        c.rfind(prefix, 0) == 0) {
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+// Per arm: the columns that start with <arm>_<stem> (and are longer than that).
+std::vector<PlotPanel> per_arm(const Scenario& sc, const Columns& cols, const std::string& stem,
+                               const std::string& unit) {
+  std::vector<PlotPanel> out;
+  for (const auto& a : sc.arms) {
+    const std::string head = a.name + "_" + stem;
+    Columns c;
+    for (const auto& col : cols) {
+      if (col.rfind(head, 0) == 0 && col.size() > head.size()) {
+        c.push_back(col);
+      }
+    }
+    out.push_back({a.name + " " + unit, c});
+  }
+  return out;
+}
+
+// §4.3: Fig. 4.17, 4.18(a) and 4.21 counterparts.
+void write_estimation_plots(const Scenario& sc, const Columns& cols, const std::string& csv,
+                            const std::filesystem::path& dir) {
+  if (sc.controller.estimator.enabled) {
+    std::vector<PlotPanel> est = per_arm(sc, cols, "R", "R [rad^2]");
+    est.push_back({"velocity error [rad/s]", with_suffix(cols, "_qd_err")});
+    const std::string a0 = sc.arms.front().name;
+    est.push_back({a0 + " q1 [rad] (Fig. 4.17)", {a0 + "_qm1", a0 + "_q1", a0 + "_qhat1"}});
+    plot_timeseries(csv, dir / "estimation.png",
+                    sc.name + ": measurement-noise estimates (4.33), dashed: true (Fig. 4.18a)",
+                    est);
+  }
+  if (!sc.controller.energy.damping.empty()) {
+    std::vector<PlotPanel> en{{"energy index", with_suffix(cols, "_varpi")},
+                              {"||E|| [J]", with_suffix(cols, "_E")}};
+    if (sc.controller.selection.enabled) {
+      for (const auto& a : sc.arms) {
+        const auto c = with_suffix(cols, "_to_" + a.name + "_omega");
+        if (!c.empty()) {
+          en.push_back({"Omega into " + a.name, c});
+        }
+      }
+    }
+    plot_timeseries(csv, dir / "energy.png",
+                    sc.name + ": energy indexes (4.35) and selection indexes (Fig. 4.21)", en);
+  }
+}
+
+void write_plots(const Scenario& sc, const Columns& cols, const std::filesystem::path& dir) {
+  std::vector<PlotPanel> tracking;
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto c = with_suffix(cols, std::string("_") + axis);  // L_<axis> (leader) first
+    tracking.push_back({std::string(axis) + " [m]", c});
+  }
+  const std::string csv = (dir / "timeseries.csv").string();
+  plot_timeseries(csv, dir / "tracking.png", sc.name + ": end-effector positions (L: leader)",
+                  tracking);
+  plot_timeseries(csv, dir / "errors.png", sc.name + ": tracking error ||p_i - p_0||",
+                  {{"error [m]", with_suffix(cols, "_e")}});
+  plot_timeseries(csv, dir / "torques.png", sc.name + ": applied joint torques",
+                  per_arm(sc, cols, "tau", "torque [N m]"));
+  plot_timeseries(
+      csv, dir / "network.png", sc.name + ": equivalent delay (3.34) and losses",
+      {{"age [ms]", with_suffix(cols, "_age_ms")}, {"lost", with_suffix(cols, "_lost")}});
+  write_estimation_plots(sc, cols, csv, dir);
+}
+
+}  // namespace
 
 void write_run_outputs(const Simulation& sim, const std::filesystem::path& dir, bool plots) {
   const Scenario& sc = sim.scenario();
@@ -255,41 +404,7 @@ void write_run_outputs(const Simulation& sim, const std::filesystem::path& dir, 
   sim.timeseries().write(dir / "timeseries.csv");
   write_file_atomically(dir / "summary.json", summary_json(sc, r));
   if (plots) {
-    const auto& cols = sim.timeseries().columns();
-    const auto with_suffix = [&](const std::string& suffix, const std::string& prefix = "") {
-      std::vector<std::string> out;
-      for (const auto& c : cols) {
-        if (c.size() > suffix.size() &&
-            c.compare(c.size() - suffix.size(), suffix.size(), suffix) == 0 &&
-            c.rfind(prefix, 0) == 0) {
-          out.push_back(c);
-        }
-      }
-      return out;
-    };
-    std::vector<PlotPanel> tracking;
-    for (const char* axis : {"x", "y", "z"}) {
-      const auto c = with_suffix(std::string("_") + axis);  // L_<axis> (leader) comes first
-      tracking.push_back({std::string(axis) + " [m]", c});
-    }
-    const std::string csv = (dir / "timeseries.csv").string();
-    plot_timeseries(csv, dir / "tracking.png", sc.name + ": end-effector positions (L: leader)",
-                    tracking);
-    plot_timeseries(csv, dir / "errors.png", sc.name + ": tracking error ||p_i - p_0||",
-                    {{"error [m]", with_suffix("_e")}});
-    std::vector<PlotPanel> torques;
-    for (const auto& a : sc.arms) {
-      std::vector<std::string> c;
-      for (const auto& col : cols) {
-        if (col.rfind(a.name + "_tau", 0) == 0) {
-          c.push_back(col);
-        }
-      }
-      torques.push_back({a.name + " torque [N m]", c});
-    }
-    plot_timeseries(csv, dir / "torques.png", sc.name + ": applied joint torques", torques);
-    plot_timeseries(csv, dir / "network.png", sc.name + ": equivalent delay (3.34) and losses",
-                    {{"age [ms]", with_suffix("_age_ms")}, {"lost", with_suffix("_lost")}});
+    write_plots(sc, sim.timeseries().columns(), dir);
   }
   write_file_atomically(dir / "report.md", report_markdown(sc, r, plots));
 }

@@ -1,4 +1,5 @@
-// [controller]: the PD baselines, the NTSM of §4.2 and the adaptive NTSM of §5.2.
+// [controller]: the PD baselines, the NTSM of §4.2 and the adaptive NTSM of §5.2, with the
+// estimation and neighbour selection of §4.3 as sub-tables.
 #include "firmware/math/ntsm_power.hpp"
 #include "sil/scenario/loader_parts.hpp"
 
@@ -52,6 +53,49 @@ control::SwitchingGain read_gain(TableReader& r) {
   return g;
 }
 
+// [controller.estimator], [controller.energy_index], [controller.selection] (§4.3).
+void read_estimation(TableReader& r, ControllerSpec& c) {
+  if (auto t = r.optional_table("estimator")) {
+    EstimatorSpec& e = c.estimator;
+    e.enabled = t->boolean_or("enabled", true);
+    e.in_loop = t->boolean_or("in_loop", true);
+    e.substeps = static_cast<int>(t->integer_or("substeps", 1, 1, 100));
+    e.varkappa = t->number_or("varkappa", 0.0, Range{-1e3, 1e3});
+    e.mu = t->number_or("mu", 1e-3, Range{1e-6, 10.0});
+    e.varsigma = t->number_or("varsigma", 2.0, Range{0.0, 1e3});
+    e.measurement_variance =
+        t->numbers("measurement_variance_rad2", 0, Range{1e-15, 10.0, "rad^2"});
+    e.process_intensity = t->numbers("process_intensity", 0, Range{0.0, 1e6});
+    e.initial_variance = t->numbers("initial_variance", 0, Range{1e-15, 1e6});
+    e.adapt_measurement_noise = t->boolean_or("adapt_measurement_noise", true);
+    e.adapt_process_noise = t->boolean_or("adapt_process_noise", false);
+    e.prior_shape = t->number_or("prior_shape", 10.0, Range{0.0, 1e9});
+    e.wishart_p = t->number_or("wishart_p", 1.0, Range{1e-9, 1e6});
+    t->finish();
+  }
+  if (auto t = r.optional_table("energy_index")) {
+    EnergyIndexSpec& e = c.energy;
+    e.window_s = t->number_or("window_s", 0.1, Range{1e-4, 100.0, "s"});
+    e.damping = t->numbers("damping", 0, Range{0.0, 1e3, "N m s/rad"});
+    e.energy_min_j = t->number_or("energy_min_j", 0.0, Range{0.0, 1e6, "J"});
+    e.energy_max_j = t->number("energy_max_j", Range{1e-12, 1e6, "J"});
+    if (e.energy_max_j <= e.energy_min_j) {
+      t->fail("energy_max_j",
+              "= " + std::to_string(e.energy_max_j) +
+                  " must be greater than energy_min_j = " + std::to_string(e.energy_min_j));
+    }
+    t->finish();
+  }
+  if (auto t = r.optional_table("selection")) {
+    SelectionSpec& s = c.selection;
+    s.enabled = t->boolean_or("enabled", true);
+    s.desired_index = t->number_or("desired_index", 0.85, Range{0.0, 1.0});
+    s.agents = t->strings_or("agents", {});
+    s.full_weight_at_threshold = t->boolean_or("full_weight_at_threshold", false);
+    t->finish();
+  }
+}
+
 }  // namespace
 
 ControllerSpec read_controller(TableReader r) {
@@ -101,7 +145,10 @@ ControllerSpec read_controller(TableReader r) {
   if (adaptive) {
     c.theta0 = r.number_or("theta0", 0.0, Range{0.0, 1e9});
     c.theta_max = r.number_or("theta_max", 1e300, Range{0.0, 1e300});
+  } else {
+    c.velocity_error_bound = r.number_or("velocity_error_bound", 0.0, Range{0.0, 100.0, "m/s"});
   }
+  read_estimation(r, c);
   r.finish();
   return c;
 }

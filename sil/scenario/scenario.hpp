@@ -61,8 +61,16 @@ struct ArmSpec {
   double disturbance_frequency_hz = 0.0;
   std::vector<double> disturbance_phase;
   double disturbance_bandwidth_hz = 1.0;
+  double disturbance_from_s = 0.0;
+  double disturbance_to_s = 1e300;
   double encoder_counts_per_rev = 0.0;
   std::vector<double> noise_std;
+  double noise_burst_factor = 1.0;  // noise x factor inside [from, to)
+  double noise_burst_from_s = 0.0;
+  double noise_burst_to_s = 0.0;
+  // Process noise of the simulated arm: a Brownian increment of the joint angles with this
+  // intensity (rad^2/s per joint), the "Q on the positions" of §4.3.5 (empty: none).
+  std::vector<double> position_diffusion;
   bool differentiate_velocity = false;  // false: the plant's velocity is measured directly
   double velocity_filter_tau_s = 0.09;
   EnvironmentSpec environment{};
@@ -78,6 +86,39 @@ struct NetworkSpec {
 };
 
 enum class ControllerKind : std::uint8_t { kJointPd, kConsensusPd, kNtsm, kAdaptiveNtsm };
+
+// §4.3: the arm controller's CD-UKF with inverse-Wishart noise estimation, its energy index
+// and the neighbour selection of Theorem 4.2. Vectors are per joint (n) or per state (2n)
+// and checked against every arm.
+struct EstimatorSpec {
+  bool enabled = false;
+  bool in_loop = true;  // false: the law uses the true state, the filter only observes (Case 1)
+  int substeps = 1;
+  double varkappa = 0.0;
+  double mu = 1e-3;
+  double varsigma = 2.0;
+  std::vector<double> measurement_variance;  // R initial guess, rad^2 (n)
+  std::vector<double> process_intensity;     // diag V (2n)
+  std::vector<double> initial_variance;      // diag P(0) (2n)
+  bool adapt_measurement_noise = true;
+  bool adapt_process_noise = false;
+  double prior_shape = 10.0;
+  double wishart_p = 1.0;
+};
+
+struct EnergyIndexSpec {
+  double window_s = 0.1;        // T_ns
+  std::vector<double> damping;  // xi (n), N m s/rad
+  double energy_min_j = 0.0;    // E_m
+  double energy_max_j = 1.0;    // E_M
+};
+
+struct SelectionSpec {
+  bool enabled = false;
+  double desired_index = 0.85;
+  std::vector<std::string> agents;  // the arms that select (default: all)
+  bool full_weight_at_threshold = false;
+};
 
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::kConsensusPd;
@@ -95,6 +136,10 @@ struct ControllerSpec {
   double nominal_delay_s = 0.0;
   double theta0 = 0.0;
   double theta_max = 1e300;
+  double velocity_error_bound = 0.0;  // L of (4.39), m/s
+  EstimatorSpec estimator{};
+  EnergyIndexSpec energy{};
+  SelectionSpec selection{};
 };
 
 struct ThesisReference {

@@ -6,6 +6,7 @@
 #include "sil/scenario/scenario.hpp"
 #include "sil/scenario/toml_reader.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -169,7 +170,7 @@ void read_arm_dynamics(TableReader& r, ArmSpec& a) {
   }
 }
 
-void read_arm_io(TableReader& r, ArmSpec& a, const std::map<std::string, double>& constants) {
+void read_disturbance(TableReader& r, ArmSpec& a) {
   const auto n = static_cast<std::size_t>(dof_of(a.model));
   if (auto d = r.optional_table("disturbance")) {
     const std::string k = d->choice("kind", {"none", "sinusoid", "random"});
@@ -186,12 +187,44 @@ void read_arm_io(TableReader& r, ArmSpec& a, const std::map<std::string, double>
     if (a.disturbance == DisturbanceKind::kRandom) {
       a.disturbance_bandwidth_hz = d->number_or("bandwidth_hz", 1.0, Range{1e-3, 500.0, "Hz"});
     }
+    a.disturbance_from_s = d->number_or("from_s", 0.0, Range{0.0, 1e6, "s"});
+    a.disturbance_to_s = d->number_or("to_s", 1e300, Range{0.0, 1e300, "s"});
+    if (a.disturbance_to_s <= a.disturbance_from_s) {
+      d->fail("to_s", "= " + std::to_string(a.disturbance_to_s) +
+                          " must be after from_s = " + std::to_string(a.disturbance_from_s));
+    }
     d->finish();
   }
+}
+
+void read_sensor(TableReader& r, ArmSpec& a) {
+  const auto n = static_cast<std::size_t>(dof_of(a.model));
   if (auto s = r.optional_table("sensor")) {
     a.encoder_counts_per_rev = s->number_or("counts_per_rev", 0.0, Range{0.0, 1e9});
-    a.noise_std =
-        s->numbers_or("noise_std_rad", std::vector<double>(n, 0.0), n, Range{0.0, 1.0, "rad"});
+    if (s->has("noise_variance_rad2")) {  // the thesis gives variances (§4.3.5)
+      if (s->has("noise_std_rad")) {
+        s->fail("noise_variance_rad2", "and noise_std_rad are both given; expected one of them");
+      }
+      s->known({"noise_std_rad"});
+      a.noise_std.clear();
+      for (double v : s->numbers("noise_variance_rad2", n, Range{0.0, 1.0, "rad^2"})) {
+        a.noise_std.push_back(std::sqrt(v));
+      }
+    } else {
+      s->known({"noise_variance_rad2"});
+      a.noise_std =
+          s->numbers_or("noise_std_rad", std::vector<double>(n, 0.0), n, Range{0.0, 1.0, "rad"});
+    }
+    if (auto b = s->optional_table("noise_burst")) {
+      a.noise_burst_factor = b->number("factor", Range{0.0, 1e3});
+      a.noise_burst_from_s = b->number("from_s", Range{0.0, 1e6, "s"});
+      a.noise_burst_to_s = b->number("to_s", Range{0.0, 1e6, "s"});
+      if (a.noise_burst_to_s <= a.noise_burst_from_s) {
+        b->fail("to_s", "= " + std::to_string(a.noise_burst_to_s) +
+                            " must be after from_s = " + std::to_string(a.noise_burst_from_s));
+      }
+      b->finish();
+    }
     a.differentiate_velocity =
         s->choice_or("velocity", "measured", {"measured", "differentiated"}) == "differentiated";
     a.velocity_filter_tau_s = s->number_or("filter_tau_s", 0.09, Range{1e-4, 10.0, "s"});
@@ -199,6 +232,17 @@ void read_arm_io(TableReader& r, ArmSpec& a, const std::map<std::string, double>
   }
   if (a.noise_std.empty()) {
     a.noise_std.assign(n, 0.0);
+  }
+}
+
+void read_arm_io(TableReader& r, ArmSpec& a, const std::map<std::string, double>& constants) {
+  const auto n = static_cast<std::size_t>(dof_of(a.model));
+  read_disturbance(r, a);
+  read_sensor(r, a);
+  if (auto p = r.optional_table("process_noise")) {
+    a.position_diffusion =
+        p->numbers("position_intensity_rad2_per_s", n, Range{0.0, 100.0, "rad^2/s"});
+    p->finish();
   }
   if (auto e = r.optional_table("environment")) {
     a.environment.enabled = true;
@@ -320,6 +364,40 @@ NetworkSpec read_network(TableReader r, const std::string& file) {
   return net;
 }
 
+// The §4.3 vectors against every arm's number of joints n (2n states).
+template <typename Fail>
+void check_estimation(const Scenario& s, const Fail& fail) {
+  const ControllerSpec& c = s.controller;
+  for (const auto& a : s.arms) {
+    const auto n = static_cast<std::size_t>(dof_of(a.model));
+    const auto check = [&](const std::vector<double>& v, const char* key, std::size_t want) {
+      if (v.size() != want) {
+        fail(std::string("controller.") + key + " has " + std::to_string(v.size()) +
+             " values; expected " + std::to_string(want) + " for arm " + a.name + " (a " +
+             name_of(a.model) + (want == n ? ", one per joint)" : ", one per state [q; q_dot])"));
+      }
+    };
+    if (c.estimator.enabled) {
+      check(c.estimator.measurement_variance, "estimator.measurement_variance_rad2", n);
+      check(c.estimator.process_intensity, "estimator.process_intensity", 2 * n);
+      check(c.estimator.initial_variance, "estimator.initial_variance", 2 * n);
+    }
+    if (!c.energy.damping.empty()) {
+      check(c.energy.damping, "energy_index.damping", n);
+    }
+  }
+  for (const auto& name : c.selection.agents) {
+    const bool known =
+        std::any_of(s.arms.begin(), s.arms.end(), [&](const ArmSpec& a) { return a.name == name; });
+    if (!known) {
+      fail("controller.selection.agents names \"" + name + "\", which is not an [[arm]]");
+    }
+  }
+  if (c.selection.enabled && c.energy.damping.empty()) {
+    fail("controller.selection needs [controller.energy_index] (the indexes it selects on)");
+  }
+}
+
 void cross_check(Scenario& s, TableReader& root) {
   const auto fail = [&](const std::string& what) { throw ScenarioError(s.file + ": " + what); };
   const double ratio = s.control_period_s / s.physics_step_s;
@@ -372,6 +450,7 @@ void cross_check(Scenario& s, TableReader& root) {
   } catch (const GraphError& e) {
     fail(e.what());
   }
+  check_estimation(s, fail);
   if (s.metrics_to_s <= s.metrics_from_s) {
     fail("output.metrics_from_s = " + std::to_string(s.metrics_from_s) +
          " must be before output.metrics_to_s = " + std::to_string(s.metrics_to_s));

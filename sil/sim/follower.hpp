@@ -1,16 +1,21 @@
 // A follower agent of the SIL: the simulated arm (plant, sensor, disturbance) and the
 // firmware control law, fed each period with the latest neighbour states its receivers hold.
-// The control law is called directly here; the CAN-node wiring runs the same law inside the
-// arm-controller firmware.
+// With [controller.estimator] the arm controller's CD-UKF turns the noisy angles into the
+// state the law uses (§4.3.1), the energy index rides on the published state and, with
+// [controller.selection], Theorem 4.2 gates the neighbour weights. The control law is called
+// directly here; the CAN-node wiring runs the same law inside the arm-controller firmware.
 #pragma once
 
 #include "firmware/control/adaptive_ntsm.hpp"
 #include "firmware/control/agent_state.hpp"
 #include "firmware/control/consensus_pd.hpp"
 #include "firmware/control/joint_pd.hpp"
+#include "firmware/control/neighbour_selection.hpp"
 #include "firmware/control/ntsm.hpp"
 #include "firmware/control/published_state.hpp"
 #include "firmware/control/task_space_law.hpp"
+#include "firmware/estimation/energy_index.hpp"
+#include "firmware/estimation/joint_state_estimator.hpp"
 #include "firmware/math/filtered_differentiator.hpp"
 #include "firmware/model/analytic_jacobian.hpp"
 #include "sil/common/random.hpp"
@@ -21,6 +26,8 @@
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/leader.hpp"
 
+#include <algorithm>
+#include <array>
 #include <optional>
 #include <string>
 #include <variant>
@@ -46,6 +53,17 @@ struct LawDiagnostics {
   double b_tv = 0.0;
   bool history_short = false;
   bool singular = false;
+  // §4.3 (zero unless the controller estimates / selects):
+  double energy_index = 1.0;
+  double stored_energy = 0.0;                           // ||E|| of the last window (4.34)
+  Vec3 measurement_variance = Vec3::Zero();             // R estimates (4.33), per joint
+  Vec3 position_process_intensity = Vec3::Zero();       // V estimates of the angle states
+  Vec3 velocity_error = Vec3::Zero();                   // q_dot_hat - q_dot (true)
+  Vec3 measured_angles = Vec3::Zero();                  // the noisy encoder reading
+  Vec3 estimated_angles = Vec3::Zero();                 // q_hat
+  std::array<double, control::kMaxNeighbours> omega{};  // Omega_j per neighbour link, in order
+  std::uint32_t covariance_repairs = 0;
+  std::uint32_t covariance_resets = 0;
 };
 
 // What the simulation needs of an agent, independent of the arm model.
@@ -92,8 +110,12 @@ class Follower final : public FollowerBase {
       : plant_(plant_config(sc, arm)),
         sensor_(sensor_spec(arm), stream_seed(seed, 1)),
         disturbance_(disturbance_spec(arm), stream_seed(seed, 2), sc.control_period_s),
-        human_force_(arm.human_force) {
+        human_force_(arm.human_force),
+        diffusion_rng_(stream_seed(seed, 3)),
+        control_period_s_(sc.control_period_s) {
     make_law(sc.controller);
+    make_estimation(sc, arm);
+    diag_.omega.fill(1.0);
     if (arm.differentiate_velocity) {
       differentiator_ = math::FilteredDifferentiator<double, kDof>::make(arm.velocity_filter_tau_s,
                                                                          sc.control_period_s);
@@ -109,15 +131,25 @@ class Follower final : public FollowerBase {
   int dof() const override { return kDof; }
 
   void control(TimeNs now, const LeaderTrajectory& leader) override {
-    const JointVector q = sensor_.measure(plant_.q());
+    JointVector q = sensor_.measure(plant_.q(), to_seconds(now));
     JointVector qd = plant_.qd();
     if (differentiator_) {
       differentiator_->step(q);
       qd = differentiator_->velocity();
     }
+    if (estimator_) {
+      estimate(q, qd);
+    }
     saturated_ = false;
     rejected_ = false;
     std::visit([&](auto& law) { run_law(law, now, leader, q, qd); }, law_);
+    if (energy_) {
+      if (energy_->accumulate(now, qd, tau_, control_period_s_)) {
+        diag_.stored_energy = energy_->last_energy().norm();
+      }
+      diag_.energy_index = energy_->index();
+      state_.energy_index = energy_->index();
+    }
   }
 
   bool advance(double t_s, double dt_s) override {
@@ -126,7 +158,15 @@ class Follower final : public FollowerBase {
       plant_.set_external_force(
           Vec3(human_force_[0](t_s), human_force_[1](t_s), human_force_[2](t_s)));
     }
-    return plant_.advance(tau_, dt_s);
+    const bool ok = plant_.advance(tau_, dt_s);
+    if (diffusion_) {
+      JointVector dq;
+      for (int k = 0; k < kDof; ++k) {
+        dq(k) = std::sqrt((*diffusion_)(k)*dt_s) * diffusion_rng_.normal();
+      }
+      plant_.perturb_position(dq);
+    }
+    return ok;
   }
 
   const control::AgentState& published() const override { return state_; }
@@ -167,6 +207,9 @@ class Follower final : public FollowerBase {
     for (int k = 0; k < kDof; ++k) {
       s.noise_std(k) = a.noise_std[static_cast<std::size_t>(k)];
     }
+    s.burst_factor = a.noise_burst_factor;
+    s.burst_from_s = a.noise_burst_from_s;
+    s.burst_to_s = a.noise_burst_to_s;
     return s;
   }
   static DisturbanceSpec<kDof> disturbance_spec(const ArmSpec& a) {
@@ -179,6 +222,8 @@ class Follower final : public FollowerBase {
     }
     d.frequency_hz = a.disturbance_frequency_hz;
     d.bandwidth_hz = a.disturbance_bandwidth_hz;
+    d.from_s = a.disturbance_from_s;
+    d.to_s = a.disturbance_to_s;
     return d;
   }
   static Vec3 pad(const JointVector& v) {
@@ -228,6 +273,7 @@ class Follower final : public FollowerBase {
         n.kappa = c.gain;
         n.switching = c.switching;
         n.nominal_delay = static_cast<TimeNs>(std::llround(c.nominal_delay_s * 1e9));
+        n.velocity_error_bound = c.velocity_error_bound;
         if (c.task_dim == 7) {
           law_.template emplace<control::Ntsm<A, 7>>(nominal, n);
         } else {
@@ -248,6 +294,77 @@ class Follower final : public FollowerBase {
         return;
       }
     }
+  }
+
+  void make_estimation(const Scenario& sc, const ArmSpec& arm) {
+    const ControllerSpec& c = sc.controller;
+    if (!arm.position_diffusion.empty()) {
+      diffusion_ = JointVector::Zero();
+      for (int k = 0; k < kDof; ++k) {
+        (*diffusion_)(k) = arm.position_diffusion[static_cast<std::size_t>(k)];
+      }
+    }
+    if (c.estimator.enabled) {
+      const EstimatorSpec& e = c.estimator;
+      estimation::JointEstimatorConfig<kDof> ec;
+      ec.unscented = {e.varkappa, e.mu, e.varsigma};
+      ec.period_s = sc.control_period_s;
+      ec.substeps = e.substeps;
+      for (int k = 0; k < kDof; ++k) {
+        ec.measurement_variance(k) = e.measurement_variance[static_cast<std::size_t>(k)];
+      }
+      for (int k = 0; k < 2 * kDof; ++k) {
+        ec.process_intensity(k) = e.process_intensity[static_cast<std::size_t>(k)];
+        ec.initial_variance(k) = e.initial_variance[static_cast<std::size_t>(k)];
+      }
+      ec.adapt_measurement_noise = e.adapt_measurement_noise;
+      ec.adapt_process_noise = e.adapt_process_noise;
+      ec.prior_shape = e.prior_shape;
+      ec.wishart_p = e.wishart_p;
+      estimator_.emplace(A{}, ec);
+      estimate_in_loop_ = e.in_loop;
+    }
+    if (!c.energy.damping.empty()) {
+      estimation::EnergyIndexConfig<kDof> ei;
+      ei.window = static_cast<TimeNs>(std::llround(c.energy.window_s * 1e9));
+      for (int k = 0; k < kDof; ++k) {
+        ei.damping(k) = c.energy.damping[static_cast<std::size_t>(k)];
+      }
+      ei.energy_min = c.energy.energy_min_j;
+      ei.energy_max = c.energy.energy_max_j;
+      energy_.emplace(ei);
+    }
+    const auto& who = c.selection.agents;
+    if (c.selection.enabled &&
+        (who.empty() || std::find(who.begin(), who.end(), arm.name) != who.end())) {
+      control::SelectionConfig sel;
+      sel.desired_index = c.selection.desired_index;
+      sel.period = static_cast<TimeNs>(std::llround(c.energy.window_s * 1e9));
+      sel.full_weight_at_threshold = c.selection.full_weight_at_threshold;
+      selector_.emplace(sel);
+    }
+  }
+
+  // The CD-UKF step on the measured angles with the torque held over the last period; in
+  // the loop, (q, qd) become the estimates, otherwise the law sees the true state (Case 1).
+  void estimate(JointVector& q, JointVector& qd) {
+    auto& e = *estimator_;
+    diag_.measured_angles = pad(q);
+    e.step(q, tau_);
+    diag_.estimated_angles = pad(e.position());
+    if (estimate_in_loop_) {
+      q = e.position();
+      qd = e.velocity();
+    } else {
+      q = plant_.q();
+      qd = plant_.qd();
+    }
+    diag_.measurement_variance = pad(e.measurement_variance());
+    diag_.position_process_intensity =
+        pad(JointVector(e.process_intensity().template head<kDof>()));
+    diag_.velocity_error = pad(JointVector(e.velocity() - plant_.qd()));
+    diag_.covariance_repairs = e.filter().counters().covariance_repairs;
+    diag_.covariance_resets = e.filter().counters().covariance_resets;
   }
 
   void run_law(std::monostate& /*none*/, TimeNs /*now*/, const LeaderTrajectory& /*leader*/,
@@ -289,8 +406,7 @@ class Follower final : public FollowerBase {
     }
   }
 
-  control::FollowerInput<kDof> input(TimeNs now, const JointVector& q,
-                                     const JointVector& qd) const {
+  control::FollowerInput<kDof> input(TimeNs now, const JointVector& q, const JointVector& qd) {
     control::FollowerInput<kDof> in;
     in.now = now;
     in.q = q;
@@ -309,6 +425,10 @@ class Follower final : public FollowerBase {
         in.neighbours[static_cast<std::size_t>(in.neighbour_count++)] = s;
       }
     }
+    if (selector_) {
+      selector_->apply(in);
+      diag_.omega = selector_->indexes();
+    }
     return in;
   }
 
@@ -320,6 +440,13 @@ class Follower final : public FollowerBase {
   std::variant<std::monostate, control::JointPd<A>, control::ConsensusPd<A>, control::Ntsm<A, 7>,
                control::Ntsm<A, 3>, control::AdaptiveNtsm<A, 3>>
       law_;
+  std::optional<estimation::JointStateEstimator<A>> estimator_;
+  std::optional<estimation::EnergyIndex<kDof>> energy_;
+  std::optional<control::NeighbourSelector> selector_;
+  std::optional<JointVector> diffusion_;  // rad^2/s per joint
+  Random diffusion_rng_;
+  double control_period_s_ = 1e-3;
+  bool estimate_in_loop_ = true;
   LawDiagnostics diag_{};
   control::AgentState state_{};
   JointVector tau_ = JointVector::Zero();

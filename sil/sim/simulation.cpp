@@ -5,6 +5,7 @@
 #include "firmware/model/two_link_planar.hpp"
 #include "sil/scenario/toml_reader.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -18,6 +19,7 @@ struct Simulation::Link {
   Receiver* receiver;
   bool last_lost = false;
   double max_age_s = 0.0;
+  int ordinal = -1;  // index among the receiving agent's neighbour links (-1: the leader)
 };
 
 namespace {
@@ -50,7 +52,10 @@ Simulation::Simulation(Scenario scenario)
       table_({}, 0),
       sliding_mode_(sc_.controller.kind == ControllerKind::kNtsm ||
                     sc_.controller.kind == ControllerKind::kAdaptiveNtsm),
-      adaptive_(sc_.controller.kind == ControllerKind::kAdaptiveNtsm) {
+      adaptive_(sc_.controller.kind == ControllerKind::kAdaptiveNtsm),
+      estimating_(sc_.controller.estimator.enabled),
+      energy_(!sc_.controller.energy.damping.empty()),
+      selecting_(sc_.controller.selection.enabled) {
   for (std::size_t i = 0; i < sc_.arms.size(); ++i) {
     agents_.push_back(make_follower(sc_, sc_.arms[i], stream_seed(sc_.seed, 100 + i)));
   }
@@ -58,12 +63,23 @@ Simulation::Simulation(Scenario scenario)
   build_columns();
   errors_.resize(agents_.size());
   orientation_errors_.resize(agents_.size());
+  energy_indexes_.resize(agents_.size());
+  errors_x_.resize(agents_.size());
+  velocity_error_sq_.assign(agents_.size(), 0.0);
+  selected_sum_.assign(agents_.size(), 0.0);
+  window_samples_.assign(agents_.size(), 0);
   const auto window =
       static_cast<std::size_t>((sc_.metrics_to_s - sc_.metrics_from_s) / sc_.control_period_s) + 2;
   for (auto& e : errors_) {
     e.reserve(window);
   }
   for (auto& e : orientation_errors_) {
+    e.reserve(window);
+  }
+  for (auto& e : energy_indexes_) {
+    e.reserve(window);
+  }
+  for (auto& e : errors_x_) {
     e.reserve(window);
   }
   result_.graph = graph_.report();
@@ -96,13 +112,67 @@ void Simulation::build_links() {
     }
   }
   for (int i = 0; i < n; ++i) {
+    int ordinal = 0;
     for (auto& l : agents_[static_cast<std::size_t>(i)]->links()) {
       links_.push_back(std::make_unique<Link>(
           Link{l.from, i,
                Channel<control::AgentState>(sc_.network.delay, sc_.network.loss,
                                             stream_seed(sc_.seed, stream++), capacity),
-               &l.receiver, false, 0.0}));
+               &l.receiver, false, 0.0, l.from < 0 ? -1 : ordinal}));
+      if (l.from >= 0) {
+        ++ordinal;
+      }
     }
+  }
+}
+
+// The §4.3 columns of one agent (name prefix p, n joints).
+void Simulation::add_estimation_columns(std::vector<std::string>& cols, const std::string& p,
+                                        int n) const {
+  if (energy_) {
+    cols.push_back(p + "varpi");
+    cols.push_back(p + "E");
+  }
+  if (!estimating_) {
+    return;
+  }
+  for (int k = 1; k <= n; ++k) {
+    cols.push_back(p + "R" + std::to_string(k));
+    cols.push_back(p + "R" + std::to_string(k) + "_ref");
+  }
+  for (int k = 1; k <= n; ++k) {
+    cols.push_back(p + "Vq" + std::to_string(k));
+  }
+  cols.push_back(p + "qd_err");
+  for (int k = 1; k <= n; ++k) {
+    cols.push_back(p + "qm" + std::to_string(k));
+    cols.push_back(p + "qhat" + std::to_string(k));
+  }
+}
+
+// The §4.3 values of agent i, in the order of add_estimation_columns().
+void Simulation::record_estimation(std::size_t i, std::size_t& c) {
+  const FollowerBase& a = *agents_[i];
+  const LawDiagnostics& d = a.diagnostics();
+  if (energy_) {
+    row_[c++] = d.energy_index;
+    row_[c++] = d.stored_energy;
+  }
+  if (!estimating_) {
+    return;
+  }
+  for (int k = 0; k < a.dof(); ++k) {
+    const double sd = sc_.arms[i].noise_std[static_cast<std::size_t>(k)];
+    row_[c++] = d.measurement_variance(k);
+    row_[c++] = sd * sd;
+  }
+  for (int k = 0; k < a.dof(); ++k) {
+    row_[c++] = d.position_process_intensity(k);
+  }
+  row_[c++] = d.velocity_error.norm();
+  for (int k = 0; k < a.dof(); ++k) {
+    row_[c++] = d.measured_angles(k);
+    row_[c++] = d.estimated_angles(k);
   }
 }
 
@@ -131,6 +201,7 @@ void Simulation::build_columns() {
         cols.push_back(p + c);
       }
     }
+    add_estimation_columns(cols, p, n);
   }
   for (const auto& l : links_) {
     const std::string name =
@@ -138,6 +209,9 @@ void Simulation::build_columns() {
         "_to_" + sc_.arms[static_cast<std::size_t>(l->to)].name;
     cols.push_back(name + "_age_ms");
     cols.push_back(name + "_lost");
+    if (selecting_ && l->from >= 0) {
+      cols.push_back(name + "_omega");
+    }
   }
   const auto rows = static_cast<std::size_t>(sc_.duration_s / sc_.record_period_s) + 2;
   table_ = CsvTable(std::move(cols), rows);
@@ -176,11 +250,17 @@ void Simulation::record(double t, const control::AgentState& l) {
       row_[c++] = d.b_ae;
       row_[c++] = d.b_tv;
     }
+    record_estimation(static_cast<std::size_t>(&a - agents_.data()), c);
   }
   const auto now = static_cast<TimeNs>(std::llround(t * 1e9));
   for (const auto& lk : links_) {
     row_[c++] = lk->receiver->has_value() ? 1e3 * to_seconds(lk->receiver->age(now)) : std::nan("");
     row_[c++] = lk->last_lost ? 1.0 : 0.0;
+    if (selecting_ && lk->from >= 0) {
+      row_[c++] = agents_[static_cast<std::size_t>(lk->to)]
+                      ->diagnostics()
+                      .omega[static_cast<std::size_t>(lk->ordinal)];
+    }
   }
   if (c != row_.size()) {
     throw std::logic_error("time-series row filled with " + std::to_string(c) + " of " +
@@ -209,6 +289,18 @@ void Simulation::accumulate(double t, const control::AgentState& leader, bool sa
       errors_[i].push_back(e);
       orientation_errors_[i].push_back(
           orientation_error(a.true_orientation(), leader.orientation()));
+      errors_x_[i].push_back(std::fabs(a.true_position()(0) - p0(0)));
+      const LawDiagnostics& d = a.diagnostics();
+      energy_indexes_[i].push_back(d.energy_index);
+      velocity_error_sq_[i] += d.velocity_error.squaredNorm();
+      const auto links = static_cast<double>(std::count_if(
+          a.links().begin(), a.links().end(), [](const InLink& l) { return l.from >= 0; }));
+      double selected = 0.0;
+      for (std::size_t k = 0; k < static_cast<std::size_t>(links); ++k) {
+        selected += d.omega[k];
+      }
+      selected_sum_[i] += links > 0.0 ? selected / links : 0.0;
+      ++window_samples_[i];
     }
     r.final_error = e;
     r.max_abs_torque = r.max_abs_torque.cwiseMax(a.applied_torque().cwiseAbs());
@@ -359,11 +451,33 @@ void Simulation::finish() {
     r.model = name_of(sc_.arms[i].model);
     r.error = box_stats(errors_[i]);
     r.orientation_error = box_stats(orientation_errors_[i]);
+    r.error_x = box_stats(errors_x_[i]);
     r.lag_s = best_lag(i);
     if (sc_.transition_axis >= 0) {
       r.transition = transition_of(i);
     }
     r.saturated_fraction /= static_cast<double>(result_.control_steps);
+    const LawDiagnostics& d = agents_[i]->diagnostics();
+    const double samples = static_cast<double>(std::max<std::size_t>(1, window_samples_[i]));
+    if (energy_) {
+      r.energy_index = box_stats(energy_indexes_[i]);
+    }
+    r.selected_fraction = selected_sum_[i] / samples;
+    if (estimating_) {
+      r.estimated = true;
+      const ArmSpec& arm = sc_.arms[i];
+      for (int k = 0; k < agents_[i]->dof(); ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        r.measurement_variance_true(k) = arm.noise_std[uk] * arm.noise_std[uk];
+        r.position_intensity_true(k) =
+            arm.position_diffusion.empty() ? 0.0 : arm.position_diffusion[uk];
+      }
+      r.measurement_variance_estimate = d.measurement_variance;
+      r.position_intensity_estimate = d.position_process_intensity;
+      r.velocity_error_rms = std::sqrt(velocity_error_sq_[i] / samples);
+      r.covariance_repairs = d.covariance_repairs;
+      r.covariance_resets = d.covariance_resets;
+    }
   }
 }
 

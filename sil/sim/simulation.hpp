@@ -31,6 +31,7 @@ struct AgentResult {
   std::string model;
   BoxStats error;              // ||p_i - p_0|| over the metrics window, m
   BoxStats orientation_error;  // ||xi_i (x) xi_0* - (+-xi^I)|| (Lemma 3.2), same window
+  BoxStats error_x;            // |x_i - x_0|, the x direction the thesis plots in §4.3.5
   double final_error = 0.0;
   // Phase shift (§4.1): the delay tau in [-1, 2] s minimising the RMS of p_i(t) - p_0(t - tau)
   // over the metrics window, on the record grid.
@@ -42,6 +43,18 @@ struct AgentResult {
   double saturated_fraction = 0.0;
   std::uint64_t rejected_steps = 0;
   bool diverged = false;
+  // §4.3, when the controller estimates: the final noise estimates beside the truth, the
+  // RMS velocity-estimation error and the energy index over the metrics window.
+  bool estimated = false;
+  Vec3 measurement_variance_true = Vec3::Zero();
+  Vec3 measurement_variance_estimate = Vec3::Zero();
+  Vec3 position_intensity_true = Vec3::Zero();
+  Vec3 position_intensity_estimate = Vec3::Zero();
+  double velocity_error_rms = 0.0;
+  std::uint32_t covariance_repairs = 0;
+  std::uint32_t covariance_resets = 0;
+  BoxStats energy_index;
+  double selected_fraction = 0.0;  // mean over the window of (sum Omega_j) / (neighbours)
 };
 
 struct LinkResult {
@@ -83,6 +96,8 @@ class Simulation {
   struct Link;
   void build_links();
   void build_columns();
+  void add_estimation_columns(std::vector<std::string>& cols, const std::string& p, int n) const;
+  void record_estimation(std::size_t i, std::size_t& c);
   void exchange_and_control(TimeNs now, bool send, bool rec);
   void record(double t, const control::AgentState& leader);
   void accumulate(double t, const control::AgentState& leader, bool sample);
@@ -98,9 +113,17 @@ class Simulation {
   CsvTable table_;
   bool sliding_mode_ = false;  // record the NTSM internals
   bool adaptive_ = false;      // and the adaptive ones
+  bool estimating_ = false;    // the §4.3 estimator internals
+  bool energy_ = false;        // energy indexes
+  bool selecting_ = false;     // selection indexes per link
   std::vector<double> row_;
   std::vector<std::vector<double>> errors_;  // per agent, samples in the metrics window
   std::vector<std::vector<double>> orientation_errors_;
+  std::vector<std::vector<double>> energy_indexes_;  // per agent, metrics window
+  std::vector<std::vector<double>> errors_x_;
+  std::vector<double> velocity_error_sq_;  // per agent, sum over the window
+  std::vector<double> selected_sum_;
+  std::vector<std::size_t> window_samples_;
   std::vector<double> initial_error_;
   RunResult result_;
 };

@@ -145,5 +145,38 @@ TEST(JointSensor, QuantisesToTheEncoderResolution) {
   EXPECT_NEAR(std::sqrt(sq / 100000), 1e-3, 2e-5);  // 5 se of a variance estimate
 }
 
+TEST(JointSensor, NoiseBurstScalesTheNoiseInsideItsWindowOnly) {
+  SensorSpec<3> n;
+  n.noise_std = Vec3(1e-3, 0.0, 0.0);
+  n.burst_factor = 10.0;
+  n.burst_from_s = 1.0;
+  n.burst_to_s = 2.0;
+  JointSensor<3> s(n, 3);
+  double in = 0.0;
+  double out = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    const double a = s.measure(Vec3::Zero(), 1.5)(0);
+    const double b = s.measure(Vec3::Zero(), 2.0)(0);  // the window is half-open
+    in += a * a;
+    out += b * b;
+  }
+  EXPECT_NEAR(std::sqrt(in / 20000), 1e-2, 5e-4);  // 5 se
+  EXPECT_NEAR(std::sqrt(out / 20000), 1e-3, 5e-5);
+}
+
+TEST(Disturbance, IsZeroOutsideItsWindow) {
+  DisturbanceSpec<2> d;
+  d.kind = DisturbanceKind::kSinusoid;
+  d.amplitude = Vec<double, 2>(0.1, 0.2);
+  d.frequency_hz = 1.0;
+  d.phase = Vec<double, 2>(1.0, 1.0);
+  d.from_s = 1.0;
+  d.to_s = 2.0;
+  Disturbance<2> dist(d, 1, 1e-3);
+  EXPECT_EQ(dist.sample(0.5), (Vec<double, 2>::Zero()));
+  EXPECT_EQ(dist.sample(2.0), (Vec<double, 2>::Zero()));
+  EXPECT_NEAR(dist.sample(1.25)(1), 0.2 * std::sin(2.0 * std::numbers::pi * 1.25 + 1.0), 1e-15);
+}
+
 }  // namespace
 }  // namespace antsm::sil

@@ -152,6 +152,45 @@ TEST_F(ScenarioFile, OverridesAreAppliedAndValidated) {
   EXPECT_NE(error(kValid, {"scenario.duration_s"}).find("expected key=value"), std::string::npos);
 }
 
+TEST_F(ScenarioFile, EstimationTablesAreCheckedAgainstTheArms) {
+  const std::string ntsm =
+      replace(kValid, "kind = \"consensus_pd\"\nkp = [60, 60, 60]\nkd = [2, 2, 2]",
+              "kind = \"ntsm\"\ntask_space = \"position\"");
+  const std::string est =
+      "controller.estimator={measurement_variance_rad2=[0.1,0.1,0.1], "
+      "process_intensity=[0.01,0.01,0.01,0,0,0], initial_variance=[1,1,1,1,1,1]}";
+  const Scenario s = load_scenario(write(ntsm), {est});
+  EXPECT_TRUE(s.controller.estimator.enabled);
+  EXPECT_DOUBLE_EQ(s.controller.estimator.mu, 1e-3);  // the thesis's default
+  const std::string short_v =
+      "controller.estimator={measurement_variance_rad2=[0.1,0.1,0.1], "
+      "process_intensity=[0.01,0.01,0.01], initial_variance=[1,1,1,1,1,1]}";
+  std::string e = error(ntsm, {short_v});
+  EXPECT_NE(e.find("controller.estimator.process_intensity has 3 values; expected 6 for arm F1 "
+                   "(a omni, one per state [q; q_dot])"),
+            std::string::npos)
+      << e;
+  e = error(ntsm, {"controller.energy_index={damping=[0.2,0.2,0.2], energy_min_j=0.5, "
+                   "energy_max_j=0.1}"});
+  EXPECT_NE(e.find("controller.energy_index.energy_max_j = 0.1"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be greater than energy_min_j"), std::string::npos) << e;
+  e = error(ntsm, {"controller.energy_index={damping=[0.2,0.2,0.2], energy_max_j=0.1}",
+                   "controller.selection={agents=[\"F9\"]}"});
+  EXPECT_NE(e.find("controller.selection.agents names \"F9\", which is not an [[arm]]"),
+            std::string::npos)
+      << e;
+  e = error(ntsm, {"controller.selection={desired_index=0.85}"});
+  EXPECT_NE(e.find("needs [controller.energy_index]"), std::string::npos) << e;
+  e = error(kValid,
+            {"arm.0.sensor={noise_std_rad=[0.1,0.1,0.1], noise_variance_rad2=[0.01,0.01,0.01]}"});
+  EXPECT_NE(e.find("noise_variance_rad2 and noise_std_rad are both given"), std::string::npos) << e;
+  const Scenario v =
+      load_scenario(write(kValid), {"arm.0.sensor={noise_variance_rad2=[0.04,0.09,0.16]}"});
+  EXPECT_DOUBLE_EQ(v.arms[0].noise_std[2], 0.4);
+  e = error(kValid, {"arm.0.sensor={noise_burst={factor=3, from_s=5, to_s=2}}"});
+  EXPECT_NE(e.find("arm.0.sensor.noise_burst.to_s = 2"), std::string::npos) << e;
+}
+
 TEST_F(ScenarioFile, TomlSyntaxErrorsCarryLineAndColumn) {
   const std::string e = error("[scenario\nname = 1\n");
   EXPECT_NE(e.find(".toml:1:"), std::string::npos) << e;

@@ -56,8 +56,9 @@ long allocations_of_a_run(const std::string& scenario, double seconds) {
 }
 
 TEST(SilSteps, AllocateNothingPerControlPeriod) {
-  // Four Omnis over a lossy network (PD) and three 2-link arms under the adaptive NTSM.
-  for (const char* s : {"omni-network-pd", "ch5-adaptive"}) {
+  // Four Omnis over a lossy network (PD), three 2-link arms under the adaptive NTSM, and
+  // four Omnis with the CD-UKF, energy indexes and neighbour selection (§4.3).
+  for (const char* s : {"omni-network-pd", "ch5-adaptive", "ch4-neighbour-selection"}) {
     const long short_run = allocations_of_a_run(s, 1.0);
     const long long_run = allocations_of_a_run(s, 3.0);
     EXPECT_EQ(short_run, long_run) << s << ": allocations grow with the number of periods";

@@ -5,6 +5,7 @@ add_executable(antsm_scenario_specs
   main.cpp
   spec_omni_network_pd.cpp
   spec_ch4.cpp
+  spec_ch4_selection.cpp
   spec_ch5.cpp
 )
 target_compile_definitions(antsm_scenario_specs PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
