@@ -24,6 +24,7 @@ add_library(antsm_sil STATIC
   tool/batch.cpp
   tool/progress.cpp
   tool/sweep.cpp
+  tool/bus_load_report.cpp
 )
 target_include_directories(antsm_sil PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(antsm_sil PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,6 +10,7 @@
 #include "sil/scenario/toml_reader.hpp"
 #include "sil/sim/simulation.hpp"
 #include "sil/tool/batch.hpp"
+#include "sil/tool/bus_load_report.hpp"
 #include "sil/tool/progress.hpp"
 #include "sil/tool/sweep.hpp"
 
@@ -196,6 +197,17 @@ int dispatch(int argc, char** argv) {
   sweep->add_flag("--plots", sw.plots, "write plots for every run");
 
   auto* list = app.add_subcommand("list", "list the bundled scenarios");
+  antsm::protocol::BusConfig bus;
+  double bus_limit = 0.70;
+  auto* bus_cmd = app.add_subcommand("bus-load", "worst-case CAN bus load of one arm");
+  bus_cmd->add_option("--joints", bus.joints, "joint boards on the bus")->check(CLI::Range(1, 64));
+  bus_cmd->add_option("--rate", bus.control_rate_hz, "control rate, Hz")
+      ->check(CLI::Range(1.0, 1e5));
+  bus_cmd->add_option("--bitrate", bus.bitrate_bps, "bit/s")->check(CLI::Range(1e4, 1e6));
+  bus_cmd->add_option("--heartbeat-ms", bus.heartbeat_ms, "heartbeat period (0: none)");
+  bus_cmd->add_flag("!--separate-commands", bus.shared_command_pdo,
+                    "one command PDO per joint instead of the shared one");
+  bus_cmd->add_option("--limit", bus_limit, "budget as a fraction")->check(CLI::Range(0.0, 1.0));
   auto* check = app.add_subcommand("check", "validate a scenario without running it");
   check->add_option("scenario", scenario, "scenario file or bundled name")->required();
   check->add_option("--set", sets, "override a key: dotted.key=value (repeatable)");
@@ -207,6 +219,9 @@ int dispatch(int argc, char** argv) {
   }
   if (*list) {
     return cmd_list();
+  }
+  if (*bus_cmd) {
+    return antsm::sil::print_bus_load(std::cout, bus, bus_limit);
   }
   if (*check) {
     return cmd_check(scenario, sets);

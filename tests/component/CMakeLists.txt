@@ -5,6 +5,7 @@ add_executable(antsm_component_tests
   test_graph.cpp
   test_network.cpp
   test_metrics.cpp
+  test_bus_load_report.cpp
   test_plant.cpp
   test_scenario.cpp
   test_simulation.cpp

@@ -30,6 +30,10 @@ set(antsm_unit_sources
   test_inverse_wishart.cpp
   test_energy_index.cpp
   test_neighbour_selection.cpp
+  test_can_frame.cpp
+  test_nmt.cpp
+  test_cia402_power.cpp
+  test_joint_pdo.cpp
 )
 add_executable(antsm_unit_tests ${antsm_unit_sources})
 target_link_libraries(antsm_unit_tests PRIVATE antsm::firmware antsm_test_support antsm_warnings
