@@ -1,8 +1,10 @@
-// A classic CAN 2.0A/B data or remote frame exactly as it is on the wire (identifier, DLC,
-// up to eight data bytes), and the little-endian field access CANopen uses (CiA 301 §7.1:
+// Classic CAN 2.0A/B frames as they are on the wire (identifier, DLC, up to eight data
+// bytes), and the little-endian field access CANopen uses (CiA 301 §7.1:
 // multi-byte values are sent least significant byte first). Readers check the bounds they
 // are given; a frame that is too short for a field is the decoder's to reject, never read.
 #pragma once
+
+#include "hal/can_bus.hpp"
 
 #include <array>
 #include <cstddef>
@@ -14,28 +16,11 @@ inline constexpr std::uint32_t kStandardIdMask = 0x7FFU;
 inline constexpr std::uint32_t kExtendedIdMask = 0x1FFFFFFFU;
 inline constexpr std::uint8_t kMaxDlc = 8;
 
-struct CanFrame {
-  std::uint32_t id = 0;
-  std::uint8_t dlc = 0;
-  std::array<std::uint8_t, 8> data{};
-  bool extended = false;  // 29-bit identifier
-  bool remote = false;    // remote transmission request
+// The frame type is the HAL's (hal/can_bus.hpp): the bytes on the wire plus a receive time.
+using CanFrame = hal::Frame;
 
-  bool well_formed() const {
-    return dlc <= kMaxDlc && id <= (extended ? kExtendedIdMask : kStandardIdMask);
-  }
-};
-
-inline bool operator==(const CanFrame& a, const CanFrame& b) {
-  if (a.id != b.id || a.dlc != b.dlc || a.extended != b.extended || a.remote != b.remote) {
-    return false;
-  }
-  for (std::size_t k = 0; k < a.dlc && k < a.data.size(); ++k) {
-    if (a.data[k] != b.data[k]) {
-      return false;
-    }
-  }
-  return true;
+constexpr bool well_formed(const CanFrame& f) {
+  return f.dlc <= kMaxDlc && f.id <= (f.extended ? kExtendedIdMask : kStandardIdMask);
 }
 
 // Little-endian unsigned field of `bytes` bytes at offset (offset + bytes <= 8 by contract).

@@ -9,6 +9,7 @@
 // the joint board removes torque, reports quick_stop_done() and enters switch on disabled.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 namespace antsm::protocol {
@@ -78,22 +79,26 @@ constexpr std::uint16_t state_bits(PowerState s) {
 
 // The state a statusword shows (what a master decodes), by the masks of Table 30.
 constexpr PowerState decode_state(std::uint16_t sw) {
-  if ((sw & 0x004F) == 0x0000)
-    return PowerState::kNotReadyToSwitchOn;
-  if ((sw & 0x004F) == 0x0040)
-    return PowerState::kSwitchOnDisabled;
-  if ((sw & 0x006F) == 0x0021)
-    return PowerState::kReadyToSwitchOn;
-  if ((sw & 0x006F) == 0x0023)
-    return PowerState::kSwitchedOn;
-  if ((sw & 0x006F) == 0x0027)
-    return PowerState::kOperationEnabled;
-  if ((sw & 0x006F) == 0x0007)
-    return PowerState::kQuickStopActive;
-  if ((sw & 0x004F) == 0x000F)
-    return PowerState::kFaultReactionActive;
-  if ((sw & 0x004F) == 0x0008)
-    return PowerState::kFault;
+  struct Pattern {
+    std::uint16_t mask;
+    std::uint16_t bits;
+    PowerState state;
+  };
+  constexpr std::array<Pattern, 8> kPatterns{{
+      {0x004F, 0x0000, PowerState::kNotReadyToSwitchOn},
+      {0x004F, 0x0040, PowerState::kSwitchOnDisabled},
+      {0x006F, 0x0021, PowerState::kReadyToSwitchOn},
+      {0x006F, 0x0023, PowerState::kSwitchedOn},
+      {0x006F, 0x0027, PowerState::kOperationEnabled},
+      {0x006F, 0x0007, PowerState::kQuickStopActive},
+      {0x004F, 0x000F, PowerState::kFaultReactionActive},
+      {0x004F, 0x0008, PowerState::kFault},
+  }};
+  for (const Pattern& p : kPatterns) {
+    if ((sw & p.mask) == p.bits) {
+      return p.state;
+    }
+  }
   return PowerState::kNotReadyToSwitchOn;
 }
 

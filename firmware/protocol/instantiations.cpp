@@ -9,6 +9,8 @@
 #include "firmware/protocol/heartbeat.hpp"
 #include "firmware/protocol/joint_pdo.hpp"
 #include "firmware/protocol/nmt.hpp"
+#include "firmware/protocol/object_dictionary.hpp"
+#include "firmware/protocol/sdo_server.hpp"
 
 namespace antsm::protocol {
 template Scaled16 to_permille<float>(float, float);

@@ -24,13 +24,13 @@ TEST(CanFrame, WellFormedChecksDlcAndIdentifierWidth) {
   CanFrame f;
   f.id = 0x7FF;
   f.dlc = 8;
-  EXPECT_TRUE(f.well_formed());
+  EXPECT_TRUE(well_formed(f));
   f.id = 0x800;
-  EXPECT_FALSE(f.well_formed());
+  EXPECT_FALSE(well_formed(f));
   f.extended = true;
-  EXPECT_TRUE(f.well_formed());
+  EXPECT_TRUE(well_formed(f));
   f.dlc = 9;
-  EXPECT_FALSE(f.well_formed());
+  EXPECT_FALSE(well_formed(f));
 }
 
 TEST(CobId, ClassifiesThePredefinedConnectionSet) {
