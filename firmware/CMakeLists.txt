@@ -8,6 +8,7 @@ set(antsm_firmware_sources
   model/instantiations.cpp
   estimation/instantiations.cpp
   protocol/instantiations.cpp
+  node/instantiations.cpp
 )
 list(TRANSFORM antsm_firmware_sources PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 set_property(GLOBAL PROPERTY ANTSM_FIRMWARE_SOURCES "${antsm_firmware_sources}")

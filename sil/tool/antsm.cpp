@@ -162,6 +162,18 @@ int cmd_run(const std::string& scenario, const std::vector<std::string>& sets, f
   return diverged ? 3 : 0;
 }
 
+CLI::App* add_bus_load_command(CLI::App& app, antsm::protocol::BusConfig& bus, double& limit) {
+  auto* c = app.add_subcommand("bus-load", "worst-case CAN bus load of one arm");
+  c->add_option("--joints", bus.joints, "joint boards on the bus")->check(CLI::Range(1, 64));
+  c->add_option("--rate", bus.control_rate_hz, "control rate, Hz")->check(CLI::Range(1.0, 1e5));
+  c->add_option("--bitrate", bus.bitrate_bps, "bit/s")->check(CLI::Range(1e4, 1e6));
+  c->add_option("--heartbeat-ms", bus.heartbeat_ms, "heartbeat period (0: none)");
+  c->add_flag("!--separate-commands", bus.shared_command_pdo,
+              "one command PDO per joint instead of the shared one");
+  c->add_option("--limit", limit, "budget as a fraction")->check(CLI::Range(0.0, 1.0));
+  return c;
+}
+
 int dispatch(int argc, char** argv) {
   CLI::App app{"antsm: software-in-the-loop runs of the thesis's networked manipulators"};
   app.require_subcommand(1);
@@ -199,15 +211,7 @@ int dispatch(int argc, char** argv) {
   auto* list = app.add_subcommand("list", "list the bundled scenarios");
   antsm::protocol::BusConfig bus;
   double bus_limit = 0.70;
-  auto* bus_cmd = app.add_subcommand("bus-load", "worst-case CAN bus load of one arm");
-  bus_cmd->add_option("--joints", bus.joints, "joint boards on the bus")->check(CLI::Range(1, 64));
-  bus_cmd->add_option("--rate", bus.control_rate_hz, "control rate, Hz")
-      ->check(CLI::Range(1.0, 1e5));
-  bus_cmd->add_option("--bitrate", bus.bitrate_bps, "bit/s")->check(CLI::Range(1e4, 1e6));
-  bus_cmd->add_option("--heartbeat-ms", bus.heartbeat_ms, "heartbeat period (0: none)");
-  bus_cmd->add_flag("!--separate-commands", bus.shared_command_pdo,
-                    "one command PDO per joint instead of the shared one");
-  bus_cmd->add_option("--limit", bus_limit, "budget as a fraction")->check(CLI::Range(0.0, 1.0));
+  auto* bus_cmd = add_bus_load_command(app, bus, bus_limit);
   auto* check = app.add_subcommand("check", "validate a scenario without running it");
   check->add_option("scenario", scenario, "scenario file or bundled name")->required();
   check->add_option("--set", sets, "override a key: dotted.key=value (repeatable)");

@@ -1,0 +1,260 @@
+// The joint-board node application (one per joint): a CANopen slave with the NMT state
+// machine, heartbeat producer, expedited SDO server over its dictionary
+// (joint_board_dictionary.hpp), EMCY producer and a CiA 402 drive in cyclic synchronous
+// torque mode. A plain object: the caller delivers frames (on_frame) and time (on_tick);
+// it owns no thread and no socket, so it runs unchanged in the SIL, on vcan0 and on the MCU.
+//
+// One control period, on each SYNC (0x080), in NMT operational:
+//   1. sample the encoder; velocity = difference of angles over the cycle period 0x1006;
+//   2. send the feedback TPDO (position 0x6064, velocity 0x2110, statusword 0x6041);
+//   3. watchdog: if no valid command arrived for 0x2120 SYNC periods while operation is
+//      enabled, the drive faults (EMCY 0x8250 RPDO timeout) and applies its reaction
+//      0x2121: torque off, or a viscous brake tau = -b q_dot capped at 0x2123; the fault is
+//      latched until a fault reset (controlword bit 7 rising edge);
+//   4. apply the torque: the target 0x6071 (per mille of 0x6076) clipped to 0x6072 in
+//      operation enabled, zero otherwise; the position guard 0x607D removes any torque that
+//      drives the joint further past a software limit and sends EMCY 0x8612 once per
+//      excursion (statusword bit 11 while outside).
+// Invalid frames are counted and ignored: wrong DLC or out-of-range torques in the command
+// PDO (a missing command then shows as a watchdog expiry), malformed NMT, short SDO.
+// Single precision (the board is a Cortex-M4F).
+#pragma once
+
+#include "firmware/node/joint_board_dictionary.hpp"
+#include "firmware/protocol/cia402_power.hpp"
+#include "firmware/protocol/emcy.hpp"
+#include "firmware/protocol/heartbeat.hpp"
+#include "firmware/protocol/joint_pdo.hpp"
+#include "firmware/protocol/nmt.hpp"
+#include "firmware/protocol/sdo_server.hpp"
+#include "hal/can_bus.hpp"
+#include "hal/joint_io.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+namespace antsm::node {
+
+struct JointBoardCounters {
+  std::uint32_t syncs = 0;
+  std::uint32_t commands = 0;
+  std::uint32_t rejected_commands = 0;  // wrong DLC or torque out of range
+  std::uint32_t watchdog_expiries = 0;
+  std::uint32_t limit_events = 0;
+  std::uint32_t tx_failures = 0;  // the bus refused a frame (mailboxes full, bus off)
+  std::uint32_t emcy_sent = 0;
+};
+
+template <hal::CanBus Bus, hal::JointIo Io>
+class JointBoard {
+ public:
+  JointBoard(Bus& bus, Io& io, std::uint8_t node_id, const JointBoardDefaults& d = {})
+      : bus_(bus),
+        io_(io),
+        nmt_(node_id),
+        sdo_(node_id),
+        dictionary_ok_(protocol::valid_node_id(node_id) && build_joint_board_dictionary(od_, d)) {}
+
+  // Power-on or reset: self-test, boot-up message, pre-operational. A failed self-test (bad
+  // node-ID or dictionary) keeps the drive in not-ready-to-switch-on and the torque off.
+  void boot(TimeNs now) {
+    io_.apply_torque(0.0F);
+    power_ = protocol::PowerStateMachine{};
+    if (dictionary_ok_) {
+      power_.initialised();
+    }
+    send(nmt_.boot());
+    heartbeat_.set_period_ms(static_cast<std::uint16_t>(od_.get(od::kProducerHeartbeat)));
+    heartbeat_.due(now);  // the boot-up message counts as the first heartbeat
+    periods_without_command_ = 0;
+    last_counts_valid_ = false;
+    publish_statusword();
+  }
+
+  void on_frame(const hal::Frame& f, TimeNs now) {
+    const protocol::NmtResult n = nmt_.on_frame(f);
+    if (n == protocol::NmtResult::kResetNodeRequested ||
+        n == protocol::NmtResult::kResetCommRequested) {
+      boot(now);
+      return;
+    }
+    if (n != protocol::NmtResult::kNotNmt) {
+      if (!nmt_.pdo_allowed()) {
+        io_.apply_torque(0.0F);  // leaving operational: no process data, no torque
+      }
+      return;
+    }
+    if (f.extended || f.remote) {
+      return;
+    }
+    if (f.id == protocol::kCobSync && nmt_.pdo_allowed()) {
+      on_sync(now);
+      return;
+    }
+    if (f.id == static_cast<std::uint32_t>(od_.get(od::kRpdo1Communication, 1)) &&
+        nmt_.pdo_allowed()) {
+      on_command(f);
+      return;
+    }
+    if (nmt_.sdo_allowed()) {
+      const bool writable = !power_.torque_enabled();
+      if (const auto r = sdo_.handle(f, od_, writable)) {
+        send(*r);
+      }
+    }
+  }
+
+  // Heartbeat production; call at least every millisecond.
+  void on_tick(TimeNs now) {
+    heartbeat_.set_period_ms(static_cast<std::uint16_t>(od_.get(od::kProducerHeartbeat)));
+    if (heartbeat_.due(now)) {
+      send(protocol::heartbeat_frame(nmt_.node_id(), nmt_.state()));
+    }
+  }
+
+  protocol::NmtState nmt_state() const { return nmt_.state(); }
+  protocol::PowerState power_state() const { return power_.state(); }
+  const JointBoardCounters& counters() const { return counters_; }
+  const JointBoardDictionary& dictionary() const { return od_; }
+  JointBoardDictionary& dictionary() { return od_; }
+  float applied_torque_nm() const { return applied_nm_; }
+  float velocity_rad_s() const { return velocity_; }
+
+ private:
+  float counts_to_rad() const {
+    return 2.0F * std::numbers::pi_v<float> /
+           static_cast<float>(od_.get(od::kEncoderResolution, 1));
+  }
+  float rated_nm() const { return static_cast<float>(od_.get(od::kRatedTorque)) * 1e-3F; }
+
+  void on_command(const hal::Frame& f) {
+    const auto d =
+        protocol::decode_command(f, f.id, static_cast<std::uint16_t>(od_.get(od::kMaxTorque)));
+    if (d.error != protocol::PdoError::kNone) {
+      ++counters_.rejected_commands;
+      return;
+    }
+    ++counters_.commands;
+    periods_without_command_ = 0;
+    const auto slot = static_cast<std::size_t>(od_.get(od::kCommandSlot));
+    od_.set(od::kTargetTorque, 0, d.command.torque_permille[slot]);
+    od_.set(od::kControlword, 0, d.command.controlword);
+    power_.on_controlword(d.command.controlword);
+    publish_statusword();
+  }
+
+  void on_sync(TimeNs now) {
+    ++counters_.syncs;
+    const std::int32_t counts = io_.encoder_counts();
+    const float period_s = static_cast<float>(od_.get(od::kCyclePeriod)) * 1e-6F;
+    velocity_ = last_counts_valid_
+                    ? static_cast<float>(counts - last_counts_) * counts_to_rad() / period_s
+                    : 0.0F;
+    last_counts_ = counts;
+    last_counts_valid_ = true;
+    od_.set(od::kPositionActual, 0, counts);
+    const protocol::Scaled16 v = protocol::to_velocity_units(velocity_);
+    od_.set(od::kVelocity16, 0, v.value);
+    watchdog(now);
+    apply_torque(counts, now);
+    publish_statusword();
+    send(protocol::feedback_frame(
+        nmt_.node_id(), {counts, v.value, static_cast<std::uint16_t>(od_.get(od::kStatusword))}));
+  }
+
+  void watchdog(TimeNs now) {
+    if (!power_.torque_enabled()) {
+      periods_without_command_ = 0;
+      return;
+    }
+    if (++periods_without_command_ <= od_.get(od::kWatchdogPeriods)) {
+      return;
+    }
+    ++counters_.watchdog_expiries;
+    power_.fault();
+    emergency(protocol::emcy_code::kRpdoTimeout,
+              protocol::error_register::kGeneric | protocol::error_register::kCommunication, now);
+    power_.fault_reacted();  // the reaction below is applied in this same period
+  }
+
+  void apply_torque(std::int32_t counts, TimeNs now) {
+    float tau = 0.0F;
+    if (power_.torque_enabled()) {
+      const float max_nm = rated_nm() * static_cast<float>(od_.get(od::kMaxTorque)) * 1e-3F;
+      tau = protocol::from_permille(static_cast<std::int16_t>(od_.get(od::kTargetTorque)),
+                                    rated_nm());
+      tau = tau > max_nm ? max_nm : (tau < -max_nm ? -max_nm : tau);
+    } else if (power_.state() == protocol::PowerState::kFault &&
+               od_.get(od::kWatchdogReaction) == 1) {
+      const float cap = rated_nm() * static_cast<float>(od_.get(od::kBrakeTorqueCap)) * 1e-3F;
+      tau = -static_cast<float>(od_.get(od::kBrakeDamping)) * 1e-3F * velocity_;
+      tau = tau > cap ? cap : (tau < -cap ? -cap : tau);
+    }
+    const bool below = counts < od_.get(od::kSoftwareLimits, 1);
+    const bool above = counts > od_.get(od::kSoftwareLimits, 2);
+    outside_limit_ = below || above;
+    if ((below && tau < 0.0F) || (above && tau > 0.0F)) {
+      tau = 0.0F;  // never push further out
+    }
+    if (outside_limit_ && !limit_reported_) {
+      ++counters_.limit_events;
+      emergency(protocol::emcy_code::kPositionLimit, protocol::error_register::kGeneric, now);
+    }
+    limit_reported_ = outside_limit_;
+    applied_nm_ = tau;
+    od_.set(od::kTorqueActual, 0, protocol::to_permille(tau, rated_nm()).value);
+    io_.apply_torque(tau);
+  }
+
+  void publish_statusword() {
+    std::uint16_t info = protocol::statusword::kRemote;
+    if (outside_limit_) {
+      info |= protocol::statusword::kInternalLimit;
+    }
+    od_.set(od::kStatusword, 0, power_.statusword(info));
+    od_.set(od::kErrorRegister, 0,
+            power_.state() == protocol::PowerState::kFault ? error_register_ : 0);
+  }
+
+  void emergency(std::uint16_t code, std::uint8_t reg, TimeNs /*now*/) {
+    error_register_ = reg;
+    od_.set(od::kErrorRegister, 0, reg);
+    if (!nmt_.emcy_allowed()) {
+      return;
+    }
+    protocol::Emergency e;
+    e.node = nmt_.node_id();
+    e.code = code;
+    e.error_register = reg;
+    e.vendor[0] = static_cast<std::uint8_t>(od_.get(od::kCommandSlot));
+    ++counters_.emcy_sent;
+    send(protocol::emcy_frame(e));
+  }
+
+  void send(const hal::Frame& f) {
+    if (bus_.send(f) != hal::SendResult::kQueued) {
+      ++counters_.tx_failures;
+    }
+  }
+
+  Bus& bus_;
+  Io& io_;
+  protocol::NmtSlave nmt_;
+  protocol::SdoServer sdo_;
+  protocol::PowerStateMachine power_{};
+  protocol::HeartbeatProducer heartbeat_{};
+  JointBoardDictionary od_{};
+  JointBoardCounters counters_{};
+  std::int32_t last_counts_ = 0;
+  std::int32_t periods_without_command_ = 0;
+  float velocity_ = 0.0F;
+  float applied_nm_ = 0.0F;
+  std::uint8_t error_register_ = 0;
+  bool last_counts_valid_ = false;
+  bool outside_limit_ = false;
+  bool limit_reported_ = false;
+  bool dictionary_ok_ = false;
+};
+
+}  // namespace antsm::node

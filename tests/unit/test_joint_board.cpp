@@ -1,0 +1,229 @@
+#include "firmware/node/joint_board.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace antsm::node {
+namespace {
+
+using protocol::CanFrame;
+
+struct FakeBus {
+  std::vector<hal::Frame> sent;
+  std::size_t mailboxes = 1000;
+  hal::SendResult send(const hal::Frame& f) {
+    if (sent.size() >= mailboxes) {
+      return hal::SendResult::kMailboxesFull;
+    }
+    sent.push_back(f);
+    return hal::SendResult::kQueued;
+  }
+  bool receive(hal::Frame& /*out*/) { return false; }
+  hal::BusStatus status() const { return {}; }
+  std::vector<hal::Frame> take() {
+    std::vector<hal::Frame> out;
+    out.swap(sent);
+    return out;
+  }
+};
+
+struct FakeJoint {
+  std::int32_t counts = 0;
+  float torque = 0.0F;
+  std::int32_t encoder_counts() const { return counts; }
+  void apply_torque(float t) { torque = t; }
+};
+
+constexpr std::uint8_t kNode = 0x11;
+constexpr TimeNs kMs = 1'000'000;
+
+class JointBoardTest : public ::testing::Test {
+ protected:
+  FakeBus bus;
+  FakeJoint joint;
+  JointBoard<FakeBus, FakeJoint> board{bus, joint, kNode};
+  TimeNs now = 0;
+
+  hal::Frame sync() {
+    hal::Frame f;
+    f.id = protocol::kCobSync;
+    return f;
+  }
+  hal::Frame command(std::int16_t torque_permille, std::uint16_t cw) {
+    protocol::TorqueCommand c;
+    c.torque_permille = {torque_permille, 0, 0};
+    c.controlword = cw;
+    return protocol::command_frame(0x201, c);
+  }
+  // One period: command, then SYNC; returns the frames the board sent.
+  std::vector<hal::Frame> period(std::int16_t torque_permille, std::uint16_t cw) {
+    now += kMs;
+    board.on_frame(command(torque_permille, cw), now);
+    board.on_frame(sync(), now);
+    return bus.take();
+  }
+  void enable() {
+    board.boot(now);
+    board.on_frame(protocol::nmt_command_frame(protocol::NmtCommand::kStart, kNode), now);
+    for (auto cw : {protocol::controlword::kShutdownCmd, protocol::controlword::kSwitchOnCmd,
+                    protocol::controlword::kEnableOperationCmd}) {
+      period(0, cw);
+    }
+    bus.take();
+  }
+  static const hal::Frame* find(const std::vector<hal::Frame>& fs, std::uint32_t id) {
+    for (const auto& f : fs) {
+      if (f.id == id) {
+        return &f;
+      }
+    }
+    return nullptr;
+  }
+};
+
+TEST_F(JointBoardTest, BootsAndAnswersSdoInPreOperational) {
+  board.boot(0);
+  auto out = bus.take();
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0].id, 0x711U);
+  EXPECT_EQ(out[0].data[0], 0x00);  // boot-up
+  board.on_tick(50 * kMs);
+  EXPECT_TRUE(bus.take().empty());
+  board.on_tick(100 * kMs);
+  out = bus.take();
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0].data[0], 0x7F);  // heartbeat: pre-operational
+  board.on_frame(protocol::SdoServer::upload_request(kNode, od::kDeviceType, 0), 0);
+  out = bus.take();
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0].id, 0x591U);
+  EXPECT_EQ(protocol::get_le(out[0].data, 4, 4), od::kDeviceTypeServoDrive);
+  board.on_frame(sync(), 0);  // no process data before NMT start
+  EXPECT_TRUE(bus.take().empty());
+}
+
+TEST_F(JointBoardTest, EnableSequenceThenTorqueAndFeedback) {
+  enable();
+  EXPECT_EQ(board.power_state(), protocol::PowerState::kOperationEnabled);
+  joint.counts = 1200;
+  const auto out = period(500, protocol::controlword::kEnableOperationCmd);
+  EXPECT_FLOAT_EQ(joint.torque, 0.15F);  // 500 per mille of 0.30 N m
+  const hal::Frame* fb = find(out, 0x191);
+  ASSERT_NE(fb, nullptr);
+  const auto d = protocol::decode_feedback(*fb, kNode);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_EQ(d->position_counts, 1200);
+  EXPECT_EQ(protocol::decode_state(d->statusword), protocol::PowerState::kOperationEnabled);
+  // 1200 counts in 1 ms from 0: 1200 * 2 pi / 15000 / 1e-3 = 502.65 rad/s saturates 0x2110.
+  EXPECT_EQ(d->velocity_mrad_s, 32767);
+}
+
+TEST_F(JointBoardTest, WatchdogFaultsBrakesAndLatchesUntilFaultReset) {
+  enable();
+  joint.counts = 0;
+  period(0, protocol::controlword::kEnableOperationCmd);
+  joint.counts = 15;  // moving: 15 counts / ms = 6.28 rad/s
+  std::vector<hal::Frame> out;
+  for (int k = 0; k < 4; ++k) {  // 0x2120 = 3 periods allowed without a command
+    now += kMs;
+    board.on_frame(sync(), now);
+    joint.counts += 15;
+    const auto sent = bus.take();
+    out.insert(out.end(), sent.begin(), sent.end());
+  }
+  EXPECT_EQ(board.power_state(), protocol::PowerState::kFault);
+  EXPECT_EQ(board.counters().watchdog_expiries, 1U);
+  const hal::Frame* emcy = find(out, 0x091);
+  ASSERT_NE(emcy, nullptr);
+  EXPECT_EQ(protocol::decode_emcy(*emcy)->code, protocol::emcy_code::kRpdoTimeout);
+  // Viscous brake: -0.02 N m s/rad * 6.28 rad/s = -0.126 N m, beyond the cap of 300 per
+  // mille of 0.30 N m, so the brake applies -0.09 N m.
+  EXPECT_NEAR(joint.torque, -0.09F, 1e-6F);
+  period(800, protocol::controlword::kEnableOperationCmd);  // commands do not clear it
+  EXPECT_EQ(board.power_state(), protocol::PowerState::kFault);
+  period(0, protocol::controlword::kFaultResetCmd);
+  EXPECT_EQ(board.power_state(), protocol::PowerState::kSwitchOnDisabled);
+  EXPECT_EQ(joint.torque, 0.0F);
+}
+
+TEST_F(JointBoardTest, TorqueOffReactionWhenConfigured) {
+  board.dictionary().set(od::kWatchdogReaction, 0, 0);
+  enable();
+  joint.counts = 0;
+  period(0, protocol::controlword::kEnableOperationCmd);
+  for (int k = 0; k < 4; ++k) {
+    now += kMs;
+    joint.counts += 15;
+    board.on_frame(sync(), now);
+  }
+  EXPECT_EQ(board.power_state(), protocol::PowerState::kFault);
+  EXPECT_EQ(joint.torque, 0.0F);
+}
+
+TEST_F(JointBoardTest, PositionGuardBlocksTorqueOutwardAndReportsOnce) {
+  enable();
+  joint.counts = 6100;  // above 0x607D:02 = 6000
+  auto out = period(500, protocol::controlword::kEnableOperationCmd);
+  EXPECT_EQ(joint.torque, 0.0F);
+  const hal::Frame* emcy = find(out, 0x091);
+  ASSERT_NE(emcy, nullptr);
+  EXPECT_EQ(protocol::decode_emcy(*emcy)->code, protocol::emcy_code::kPositionLimit);
+  const auto fb = protocol::decode_feedback(*find(out, 0x191), kNode);
+  EXPECT_NE(fb->statusword & protocol::statusword::kInternalLimit, 0);
+  out = period(-500, protocol::controlword::kEnableOperationCmd);  // back inwards: allowed
+  EXPECT_FLOAT_EQ(joint.torque, -0.15F);
+  EXPECT_EQ(find(out, 0x091), nullptr);  // reported once per excursion
+  EXPECT_EQ(board.counters().limit_events, 1U);
+}
+
+TEST_F(JointBoardTest, BadCommandsAreCountedAndNeverApplied) {
+  enable();
+  period(300, protocol::controlword::kEnableOperationCmd);
+  EXPECT_FLOAT_EQ(joint.torque, 0.09F);
+  hal::Frame shorter = command(800, protocol::controlword::kEnableOperationCmd);
+  shorter.dlc = 6;
+  board.on_frame(shorter, now);
+  board.on_frame(command(1500, protocol::controlword::kEnableOperationCmd), now);  // > 0x6072
+  EXPECT_EQ(board.counters().rejected_commands, 2U);
+  now += kMs;
+  board.on_frame(sync(), now);
+  EXPECT_FLOAT_EQ(joint.torque, 0.09F);  // the last valid command is held
+}
+
+TEST_F(JointBoardTest, ParametersAreLockedWhileTorqueIsEnabled) {
+  enable();
+  board.on_frame(protocol::SdoServer::download_request(kNode, od::kMaxTorque, 0, 500, 2), now);
+  auto out = bus.take();
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(protocol::get_le(out[0].data, 4, 4), protocol::sdo_abort::kDeviceState);
+  period(0, protocol::controlword::kSwitchOnCmd);  // disable operation
+  board.on_frame(protocol::SdoServer::download_request(kNode, od::kMaxTorque, 0, 500, 2), now);
+  out = bus.take();
+  EXPECT_EQ(out[0].data[0], 0x60);
+  EXPECT_EQ(board.dictionary().get(od::kMaxTorque), 500);
+}
+
+TEST_F(JointBoardTest, NmtStopRemovesTorqueAndResetReboots) {
+  enable();
+  period(500, protocol::controlword::kEnableOperationCmd);
+  EXPECT_NE(joint.torque, 0.0F);
+  board.on_frame(protocol::nmt_command_frame(protocol::NmtCommand::kStop, 0), now);
+  EXPECT_EQ(joint.torque, 0.0F);
+  EXPECT_EQ(board.nmt_state(), protocol::NmtState::kStopped);
+  board.on_frame(protocol::nmt_command_frame(protocol::NmtCommand::kResetNode, kNode), now);
+  const auto out = bus.take();
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0].data[0], 0x00);  // boot-up again
+  EXPECT_EQ(board.nmt_state(), protocol::NmtState::kPreOperational);
+  EXPECT_EQ(board.power_state(), protocol::PowerState::kSwitchOnDisabled);
+}
+
+TEST_F(JointBoardTest, FullMailboxesAreCounted) {
+  bus.mailboxes = 0;
+  board.boot(0);
+  EXPECT_EQ(board.counters().tx_failures, 1U);
+}
+
+}  // namespace
+}  // namespace antsm::node
