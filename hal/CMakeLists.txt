@@ -2,3 +2,12 @@
 add_library(antsm_hal_interfaces INTERFACE)
 target_include_directories(antsm_hal_interfaces INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/include")
 add_library(antsm::hal ALIAS antsm_hal_interfaces)
+
+# loopback: the in-process CAN bus of the SIL (finite mailboxes and FIFOs, arbitration,
+# exact bit timing).
+add_library(antsm_hal_loopback STATIC loopback/loopback_bus.cpp)
+target_include_directories(antsm_hal_loopback PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
+                                                     "${CMAKE_CURRENT_SOURCE_DIR}/..")
+target_link_libraries(antsm_hal_loopback PUBLIC antsm_hal_interfaces PRIVATE antsm_warnings
+                      antsm_sanitizers)
+add_library(antsm::hal_loopback ALIAS antsm_hal_loopback)

@@ -6,12 +6,13 @@ add_executable(antsm_component_tests
   test_network.cpp
   test_metrics.cpp
   test_bus_load_report.cpp
+  test_loopback_bus.cpp
   test_plant.cpp
   test_scenario.cpp
   test_simulation.cpp
 )
 target_compile_definitions(antsm_component_tests PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(antsm_component_tests PRIVATE antsm_sil antsm_test_support antsm_warnings
+target_link_libraries(antsm_component_tests PRIVATE antsm_sil antsm::hal_loopback antsm_test_support antsm_warnings
                       antsm_sanitizers)
 gtest_discover_tests(antsm_component_tests PROPERTIES LABELS "component" DISCOVERY_TIMEOUT 60)
 

@@ -8,6 +8,7 @@
 #include <array>
 #include <concepts>
 #include <cstdint>
+#include <span>
 
 namespace antsm::hal {
 
@@ -73,7 +74,7 @@ class CanPort {
   virtual bool receive(Frame& out) = 0;
   virtual BusStatus status() const = 0;
   // Replaces the acceptance filters (none: accept all); false if more than the hardware has.
-  virtual bool set_filters(const Filter* filters, std::uint32_t count) = 0;
+  virtual bool set_filters(std::span<const Filter> filters) = 0;
 };
 
 }  // namespace antsm::hal
