@@ -1,6 +1,7 @@
 // The protocol layer is header-only; this translation unit puts its templates for both
 // precisions (double on the arm controller, float on the joint boards) into the firmware
 // library, so every header is compiled with the firmware flags on host and target.
+#include "firmware/protocol/agent_packet.hpp"
 #include "firmware/protocol/bus_load.hpp"
 #include "firmware/protocol/can_frame.hpp"
 #include "firmware/protocol/cia402_power.hpp"

@@ -35,6 +35,7 @@ set(antsm_unit_sources
   test_cia402_power.cpp
   test_joint_pdo.cpp
   test_sdo_server.cpp
+  test_agent_packet.cpp
   test_joint_board.cpp
 )
 add_executable(antsm_unit_tests ${antsm_unit_sources})
