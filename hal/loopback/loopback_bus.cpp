@@ -27,10 +27,11 @@ struct BitWriter {
       const bool b = ((value >> k) & 1U) != 0;
       if (in_crc) {  // CRC-15, polynomial 0x4599 (ISO 11898-1 §10.4.2.6)
         const bool top = ((crc >> 14U) & 1U) != 0;
-        crc = static_cast<std::uint16_t>((crc << 1U) & 0x7FFFU);
+        std::uint32_t next = (static_cast<std::uint32_t>(crc) << 1U) & 0x7FFFU;
         if (b != top) {
-          crc ^= 0x4599U;
+          next ^= 0x4599U;
         }
+        crc = static_cast<std::uint16_t>(next);
       }
       if (b) {
         bits[n / 64U] |= 1ULL << (63U - (n % 64U));
