@@ -1,6 +1,7 @@
 // Compiles the node applications with the firmware flags (no exceptions, no RTTI, Eigen
 // without heap) against the smallest HAL that satisfies the concepts, so a node that does
 // not build for the target fails here first. The real compositions live with each image.
+#include "firmware/node/arm_controller.hpp"
 #include "firmware/node/joint_board.hpp"
 
 namespace antsm::node {
@@ -29,8 +30,22 @@ struct NullJoint {
   void apply_torque(float tau) { torque = tau; }
 };
 
+struct ZeroLaw {
+  struct Out {
+    Vec3 tau = Vec3::Zero();
+  };
+  std::uint32_t steps = 0;
+  Out step(const control::FollowerInput<3>& /*in*/) {
+    ++steps;
+    return {};
+  }
+};
+
 }  // namespace
 
 template class JointBoard<NullBus, NullJoint>;
+template class ArmController<NullBus, 3>;
+template Vec3 ArmController<NullBus, 3>::control_step<ZeroLaw>(ZeroLaw&, control::FollowerInput<3>,
+                                                               TimeNs);
 
 }  // namespace antsm::node

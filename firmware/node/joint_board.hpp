@@ -205,6 +205,9 @@ class JointBoard {
     applied_nm_ = tau;
     od_.set(od::kTorqueActual, 0, protocol::to_permille(tau, rated_nm()).value);
     io_.apply_torque(tau);
+    if (power_.state() == protocol::PowerState::kQuickStopActive) {
+      power_.quick_stop_done();  // option code 2: torque is off now, so the stop is complete
+    }
   }
 
   void publish_statusword() {

@@ -7,6 +7,7 @@ add_executable(antsm_component_tests
   test_metrics.cpp
   test_bus_load_report.cpp
   test_loopback_bus.cpp
+  test_arm_bus.cpp
   test_plant.cpp
   test_scenario.cpp
   test_simulation.cpp

@@ -219,6 +219,15 @@ TEST_F(JointBoardTest, NmtStopRemovesTorqueAndResetReboots) {
   EXPECT_EQ(board.power_state(), protocol::PowerState::kSwitchOnDisabled);
 }
 
+TEST_F(JointBoardTest, QuickStopRemovesTorqueAndEndsInSwitchOnDisabled) {
+  enable();
+  period(500, protocol::controlword::kEnableOperationCmd);
+  EXPECT_NE(joint.torque, 0.0F);
+  period(500, protocol::controlword::kQuickStopCmd);
+  EXPECT_EQ(joint.torque, 0.0F);
+  EXPECT_EQ(board.power_state(), protocol::PowerState::kSwitchOnDisabled);
+}
+
 TEST_F(JointBoardTest, FullMailboxesAreCounted) {
   bus.mailboxes = 0;
   board.boot(0);

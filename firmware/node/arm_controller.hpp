@@ -1,0 +1,337 @@
+// The arm-controller node application: the CANopen master of one arm's bus. Each control
+// period it
+//   1. sends SYNC (0x080) at the control rate (on_tick);
+//   2. collects the joint boards' feedback TPDOs of that period (on_frame);
+//   3. runs the control law on the joint state with the latest neighbour states
+//      (control_step, called by the composition once all feedback is in or at its deadline)
+//      and sends the shared command RPDO with the torques in per mille of each rated torque.
+// It also starts the joint boards (NMT start once each has booted) and walks their CiA 402
+// power state machines up to operation enabled from the statuswords they report, consumes
+// their heartbeats, and watches for stale or missing feedback. On any joint fault (EMCY,
+// fault state in the statusword, lost heartbeat, an unexpected boot-up) or stale feedback
+// it commands zero torque and reports why (ArmFault); a fault is latched until reset().
+// A period whose control step starts after the next SYNC is due counts as a loop overrun.
+// The law is any object with step(const control::FollowerInput<N>&) returning .tau
+// (the NTSM and adaptive NTSM of firmware/control qualify).
+#pragma once
+
+#include "firmware/control/agent_state.hpp"
+#include "firmware/math/types.hpp"
+#include "firmware/protocol/cia402_power.hpp"
+#include "firmware/protocol/cob_id.hpp"
+#include "firmware/protocol/emcy.hpp"
+#include "firmware/protocol/heartbeat.hpp"
+#include "firmware/protocol/joint_pdo.hpp"
+#include "firmware/protocol/nmt.hpp"
+#include "hal/can_bus.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <numbers>
+
+namespace antsm::node {
+
+template <typename L, int N>
+concept ArmLaw = requires(L& law, const control::FollowerInput<N>& in) {
+  { law.step(in).tau } -> std::convertible_to<Vec<double, N>>;
+};
+
+template <int N>
+struct ArmControllerConfig {
+  std::uint8_t node_id = 1;
+  std::array<std::uint8_t, static_cast<std::size_t>(N)> joint_nodes{};
+  TimeNs period = 1'000'000;         // SYNC period
+  std::uint16_t heartbeat_ms = 100;  // own producer
+  std::uint16_t joint_heartbeat_timeout_ms = 250;
+  std::array<double, static_cast<std::size_t>(N)> rated_torque_nm{};  // 0x6076 of each board
+  std::array<double, static_cast<std::size_t>(N)> counts_per_rev{};   // 0x608F of each board
+  std::uint16_t max_torque_permille = 1000;                           // 0x6072 of the boards
+};
+
+enum class ArmFault : std::uint8_t {
+  kNone,
+  kJointEmergency,   // a joint board sent an EMCY (code in last_emcy())
+  kJointFaultState,  // a statusword shows fault or fault reaction
+  kHeartbeatLost,
+  kJointRebooted,
+  kStaleFeedback,     // a control step without every joint's feedback of this period
+  kNonFiniteCommand,  // the law returned a non-finite torque
+};
+
+struct ArmControllerCounters {
+  std::uint32_t syncs = 0;
+  std::uint32_t control_steps = 0;
+  std::uint32_t overruns = 0;
+  std::uint32_t stale_steps = 0;
+  std::uint32_t rejected_frames = 0;  // feedback with a wrong DLC
+  std::uint32_t tx_failures = 0;
+};
+
+template <hal::CanBus Bus, int N>
+class ArmController {
+ public:
+  static_assert(N >= 1 && N <= protocol::kSlotsPerCommandPdo,
+                "one shared command PDO carries at most three joints");
+
+  ArmController(Bus& bus, const ArmControllerConfig<N>& c)
+      : bus_(bus), config_(c), nmt_(c.node_id) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
+      consumer_.configure(
+          k, (static_cast<std::uint32_t>(c.joint_nodes[k]) << 16U) | c.joint_heartbeat_timeout_ms);
+    }
+    producer_.set_period_ms(c.heartbeat_ms);
+  }
+
+  void boot(TimeNs now) {
+    send(nmt_.boot());
+    // The master starts itself (as a CiA 302 NMT master does), then its slaves.
+    nmt_.on_frame(protocol::nmt_command_frame(protocol::NmtCommand::kStart, config_.node_id));
+    producer_.due(now);
+    next_sync_ = now;
+    fault_ = ArmFault::kNone;
+    for (auto& j : joints_) {
+      j = Joint{};
+    }
+  }
+
+  // SYNC when due, heartbeat production and consumption.
+  void on_tick(TimeNs now) {
+    if (producer_.due(now)) {
+      send(protocol::heartbeat_frame(config_.node_id, nmt_.state()));
+    }
+    consumer_.check(now);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
+      if (consumer_.status(config_.joint_nodes[k]) == protocol::PeerStatus::kLost) {
+        latch(ArmFault::kHeartbeatLost);  // persists: re-latched after a reset while lost
+      }
+    }
+    if (now >= next_sync_) {
+      period_start_ = now;
+      next_sync_ += config_.period;
+      if (next_sync_ <= now) {  // fell behind by more than one period
+        next_sync_ = now + config_.period;
+      }
+      hal::Frame sync;
+      sync.id = protocol::kCobSync;
+      send(sync);
+      ++counters_.syncs;
+      ++period_;
+    }
+  }
+
+  void on_frame(const hal::Frame& f, TimeNs now) {
+    const protocol::CobId c = protocol::classify(f);
+    const int k = joint_of(c.node);
+    if (k < 0) {
+      return;
+    }
+    Joint& j = joints_[static_cast<std::size_t>(k)];
+    switch (c.kind) {
+      case protocol::CobKind::kHeartbeat:
+        if (const auto h = protocol::decode_heartbeat(f)) {
+          if (consumer_.on_heartbeat(*h, now).rebooted && j.started) {
+            latch(ArmFault::kJointRebooted);
+          }
+          j.nmt = h->state;
+          const bool booted = h->state == protocol::NmtState::kInitialising ||
+                              h->state == protocol::NmtState::kPreOperational;
+          if (booted && !j.started) {  // boot-up or a pre-operational heartbeat: start it
+            // If every mailbox is busy the start is retried at the board's next heartbeat.
+            j.started = send(protocol::nmt_command_frame(protocol::NmtCommand::kStart, c.node));
+          }
+        }
+        return;
+      case protocol::CobKind::kTpdo1:
+        if (const auto fb = protocol::decode_feedback(f, c.node)) {
+          j.feedback = *fb;
+          j.fresh_period = period_;
+          j.has_feedback = true;
+          const auto s = protocol::decode_state(fb->statusword);
+          if (s == protocol::PowerState::kFault ||
+              s == protocol::PowerState::kFaultReactionActive) {
+            latch(ArmFault::kJointFaultState);
+          }
+        } else {
+          ++counters_.rejected_frames;
+        }
+        return;
+      case protocol::CobKind::kEmcy:
+        if (const auto e = protocol::decode_emcy(f);
+            e && e->code != protocol::emcy_code::kErrorReset) {
+          last_emcy_ = *e;
+          latch(ArmFault::kJointEmergency);
+        }
+        return;
+      default:
+        return;
+    }
+  }
+
+  // True once every joint has reported feedback for the current period.
+  bool feedback_complete() const {
+    return std::ranges::all_of(
+        joints_, [this](const Joint& j) { return j.has_feedback && j.fresh_period == period_; });
+  }
+
+  // The joint state of the latest feedback (rad, rad/s).
+  Vec<double, N> joint_angles() const {
+    Vec<double, N> q;
+    for (int k = 0; k < N; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      q(k) = static_cast<double>(joints_[uk].feedback.position_counts) * 2.0 * std::numbers::pi /
+             config_.counts_per_rev[uk];
+    }
+    return q;
+  }
+  Vec<double, N> joint_velocities() const {
+    Vec<double, N> qd;
+    for (int k = 0; k < N; ++k) {
+      qd(k) = protocol::from_velocity_units<double>(
+          joints_[static_cast<std::size_t>(k)].feedback.velocity_mrad_s);
+    }
+    return qd;
+  }
+
+  // One control period: the law on the collected state (in.q and in.qd are filled here),
+  // then the command PDO. Returns the torques commanded (zero when faulted or not enabled).
+  template <typename Law>
+  requires ArmLaw<Law, N> Vec<double, N> control_step(Law& law, control::FollowerInput<N> in,
+                                                      TimeNs now) {
+    ++counters_.control_steps;
+    if (now >= next_sync_) {
+      ++counters_.overruns;
+    }
+    if (!feedback_complete()) {
+      ++counters_.stale_steps;
+      if (all_enabled()) {
+        latch(ArmFault::kStaleFeedback);
+      }
+    }
+    Vec<double, N> tau = Vec<double, N>::Zero();
+    in.now = now;
+    in.q = joint_angles();
+    in.qd = joint_velocities();
+    const bool run = fault_ == ArmFault::kNone && all_enabled() && feedback_complete();
+    if (run) {
+      tau = law.step(in).tau;
+      if (!tau.allFinite()) {
+        tau.setZero();
+        latch(ArmFault::kNonFiniteCommand);
+      }
+    }
+    send_command(tau);
+    return tau;
+  }
+
+  // Clears a latched fault (an operator's decision): the boards are then re-enabled
+  // through fault reset and the enable sequence.
+  void reset() { fault_ = ArmFault::kNone; }
+
+  ArmFault fault() const { return fault_; }
+  const protocol::Emergency& last_emcy() const { return last_emcy_; }
+  const ArmControllerCounters& counters() const { return counters_; }
+  bool all_enabled() const {
+    return std::ranges::all_of(joints_, [](const Joint& j) {
+      return j.has_feedback && protocol::decode_state(j.feedback.statusword) ==
+                                   protocol::PowerState::kOperationEnabled;
+    });
+  }
+  std::uint32_t command_cob_id() const { return protocol::kCobRpdo1 + config_.node_id; }
+
+ private:
+  struct Joint {
+    protocol::JointFeedback feedback{};
+    protocol::NmtState nmt = protocol::NmtState::kInitialising;
+    std::uint32_t fresh_period = 0;
+    bool has_feedback = false;
+    bool started = false;
+  };
+
+  int joint_of(std::uint8_t node) const {
+    for (int k = 0; k < N; ++k) {
+      if (config_.joint_nodes[static_cast<std::size_t>(k)] == node) {
+        return k;
+      }
+    }
+    return -1;
+  }
+
+  void latch(ArmFault f) {
+    if (fault_ == ArmFault::kNone) {
+      fault_ = f;
+    }
+  }
+
+  // The controlword that walks every board towards operation enabled (CiA 402 Table 4),
+  // from the state the least advanced board reports; fault reset while a board is in fault
+  // and the arm fault has been cleared; quick stop while the arm is faulted.
+  std::uint16_t controlword() const {
+    using protocol::PowerState;
+    if (fault_ != ArmFault::kNone) {
+      return protocol::controlword::kQuickStopCmd;
+    }
+    bool any_fault = false;
+    PowerState least = PowerState::kOperationEnabled;
+    for (const Joint& j : joints_) {
+      const PowerState s = j.has_feedback ? protocol::decode_state(j.feedback.statusword)
+                                          : PowerState::kNotReadyToSwitchOn;
+      any_fault = any_fault || s == PowerState::kFault;
+      if (static_cast<int>(s) < static_cast<int>(least)) {
+        least = s;
+      }
+    }
+    if (any_fault) {
+      return toggle_reset_ ? protocol::controlword::kFaultResetCmd : 0;
+    }
+    switch (least) {
+      case PowerState::kSwitchOnDisabled:
+      case PowerState::kNotReadyToSwitchOn:
+        return protocol::controlword::kShutdownCmd;
+      case PowerState::kReadyToSwitchOn:
+        return protocol::controlword::kSwitchOnCmd;
+      default:
+        return protocol::controlword::kEnableOperationCmd;
+    }
+  }
+
+  void send_command(const Vec<double, N>& tau) {
+    protocol::TorqueCommand c;
+    for (int k = 0; k < N; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const protocol::Scaled16 t = protocol::to_permille(tau(k), config_.rated_torque_nm[uk]);
+      const auto lim = static_cast<std::int32_t>(config_.max_torque_permille);
+      c.torque_permille[uk] =
+          static_cast<std::int16_t>(t.value > lim ? lim : (t.value < -lim ? -lim : t.value));
+    }
+    toggle_reset_ = !toggle_reset_;  // a fault reset needs a rising edge: alternate 0 / 0x80
+    c.controlword = controlword();
+    send(protocol::command_frame(command_cob_id(), c));
+  }
+
+  bool send(const hal::Frame& f) {
+    if (bus_.send(f) != hal::SendResult::kQueued) {
+      ++counters_.tx_failures;
+      return false;
+    }
+    return true;
+  }
+
+  Bus& bus_;
+  ArmControllerConfig<N> config_;
+  protocol::NmtSlave nmt_;
+  protocol::HeartbeatProducer producer_{};
+  protocol::HeartbeatConsumer<8> consumer_{};
+  std::array<Joint, static_cast<std::size_t>(N)> joints_{};
+  protocol::Emergency last_emcy_{};
+  ArmControllerCounters counters_{};
+  ArmFault fault_ = ArmFault::kNone;
+  TimeNs next_sync_ = 0;
+  TimeNs period_start_ = 0;
+  std::uint32_t period_ = 0;
+  bool toggle_reset_ = false;
+};
+
+}  // namespace antsm::node

@@ -1,0 +1,179 @@
+// One arm's CAN bus end to end: an arm controller and three joint boards over the loopback
+// bus, at 1 kHz, with the nodes fed exactly as a composition feeds them.
+#include "firmware/node/arm_controller.hpp"
+#include "firmware/node/joint_board.hpp"
+#include "hal/loopback/loopback_bus.hpp"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <numbers>
+
+namespace antsm::node {
+namespace {
+
+using hal::loopback::Port;
+
+struct Joint {
+  std::int32_t counts = 0;
+  float torque = 0.0F;
+  std::int32_t encoder_counts() const { return counts; }
+  void apply_torque(float t) { torque = t; }
+};
+
+// A joint-space PD towards a fixed posture: enough to check what reaches the motors.
+struct HoldLaw {
+  Vec3 target = Vec3(0.1, -0.2, 0.3);
+  struct Out {
+    Vec3 tau;
+  };
+  Out step(const control::FollowerInput<3>& in) const {
+    return {(0.2 * (target - in.q) - 0.01 * in.qd).cwiseMax(-0.25).cwiseMin(0.25)};
+  }
+};
+
+constexpr TimeNs kMs = 1'000'000;
+
+class ArmBus : public ::testing::Test {
+ protected:
+  hal::loopback::Bus bus;
+  Port& master_port = bus.attach();
+  std::array<Port*, 3> ports{&bus.attach(), &bus.attach(), &bus.attach()};
+  std::array<Joint, 3> joints{};
+  std::array<std::unique_ptr<JointBoard<Port, Joint>>, 3> boards;
+  std::unique_ptr<ArmController<Port, 3>> arm;
+  HoldLaw law;
+  std::array<bool, 3> alive{true, true, true};
+  TimeNs now = 0;
+
+  void SetUp() override {
+    ArmControllerConfig<3> c;
+    c.joint_nodes = {0x11, 0x12, 0x13};
+    c.rated_torque_nm = {0.30, 0.29, 0.20};
+    c.counts_per_rev = {15000, 15000, 15000};
+    arm = std::make_unique<ArmController<Port, 3>>(master_port, c);
+    for (std::size_t k = 0; k < 3; ++k) {
+      JointBoardDefaults d;
+      d.slot = static_cast<std::uint8_t>(k);
+      d.rated_torque_mnm = static_cast<std::uint32_t>(std::lround(c.rated_torque_nm[k] * 1e3));
+      boards[k] =
+          std::make_unique<JointBoard<Port, Joint>>(*ports[k], joints[k], c.joint_nodes[k], d);
+    }
+    arm->boot(0);
+    for (auto& b : boards) {
+      b->boot(0);
+    }
+  }
+
+  void deliver(TimeNs t) {
+    bus.advance(t);
+    hal::Frame f;
+    while (master_port.receive(f)) {
+      arm->on_frame(f, t);
+    }
+    for (std::size_t k = 0; k < 3; ++k) {
+      while (ports[k]->receive(f)) {
+        if (alive[k]) {
+          boards[k]->on_frame(f, t);
+        }
+      }
+    }
+  }
+
+  // One 1 ms period: SYNC at 0, the boards answer when it arrives (by 0.1 ms), their
+  // feedback is in by 0.5 ms, the control step runs at 0.5 ms, commands arrive by 0.8 ms.
+  Vec3 period() {
+    arm->on_tick(now);
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (alive[k]) {
+        boards[k]->on_tick(now);
+      }
+    }
+    deliver(now + 100'000);
+    deliver(now + 500'000);
+    const Vec3 tau = arm->control_step(law, control::FollowerInput<3>{}, now + 500'000);
+    deliver(now + 800'000);
+    now += kMs;
+    return tau;
+  }
+};
+
+TEST_F(ArmBus, StartsTheBoardsEnablesThemAndClosesTheLoop) {
+  for (int k = 0; k < 20; ++k) {
+    period();
+  }
+  ASSERT_TRUE(arm->all_enabled());
+  EXPECT_EQ(arm->fault(), ArmFault::kNone);
+  for (const auto& b : boards) {
+    EXPECT_EQ(b->nmt_state(), protocol::NmtState::kOperational);
+    EXPECT_EQ(b->power_state(), protocol::PowerState::kOperationEnabled);
+  }
+  // Start-up bursts (boot-up, SYNC, three NMT starts) may find the 3 mailboxes busy; in
+  // steady state no frame may be refused.
+  const std::uint32_t tx_failures = arm->counters().tx_failures;
+  joints[0].counts = 1500;  // 0.628 rad
+  period();
+  const Vec3 tau = period();
+  period();  // cyclic synchronous: a command takes effect at the next SYNC
+  // What each motor applies is the law's torque, quantised to 1 per mille of its rating.
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_NEAR(joints[k].torque, tau(static_cast<int>(k)), 0.5e-3 * 0.30 + 1e-6) << k;
+  }
+  EXPECT_NEAR(arm->joint_angles()(0), 1500 * 2 * std::numbers::pi / 15000, 1e-12);
+  EXPECT_EQ(arm->counters().overruns, 0U);
+  EXPECT_EQ(arm->counters().tx_failures, tx_failures);  // none in steady state
+  // Bus load of the running arm: SYNC, one command and three feedback frames per ms (plus
+  // heartbeats), between the nominal lengths (0.49) and the worst-case budget (0.5976).
+  EXPECT_GT(bus.stats().load(), 0.45);
+  EXPECT_LT(bus.stats().load(), 0.5976);
+}
+
+TEST_F(ArmBus, ASilentJointMeansStaleFeedbackZeroTorqueAndItsOwnWatchdog) {
+  for (int k = 0; k < 20; ++k) {
+    period();
+  }
+  ASSERT_TRUE(arm->all_enabled());
+  alive[1] = false;  // the board stops hearing anything (and answering)
+  Vec3 tau = period();
+  EXPECT_EQ(arm->fault(), ArmFault::kStaleFeedback);
+  EXPECT_EQ(tau, Vec3::Zero());
+  for (int k = 0; k < 5; ++k) {
+    tau = period();
+  }
+  EXPECT_EQ(tau, Vec3::Zero());
+  EXPECT_EQ(joints[0].torque, 0.0F);
+  EXPECT_EQ(joints[2].torque, 0.0F);
+  EXPECT_GE(arm->counters().stale_steps, 1U);
+}
+
+TEST_F(ArmBus, AJointEmergencyStopsTheArmAndNamesTheCause) {
+  for (int k = 0; k < 20; ++k) {
+    period();
+  }
+  joints[2].counts = 7000;  // past the board's software limit
+  period();
+  period();
+  EXPECT_EQ(arm->fault(), ArmFault::kJointEmergency);
+  EXPECT_EQ(arm->last_emcy().code, protocol::emcy_code::kPositionLimit);
+  EXPECT_EQ(arm->last_emcy().node, 0x13);
+  const Vec3 tau = period();
+  EXPECT_EQ(tau, Vec3::Zero());
+}
+
+TEST_F(ArmBus, ALostHeartbeatIsDetected) {
+  for (int k = 0; k < 20; ++k) {
+    period();
+  }
+  alive[0] = false;
+  for (int k = 0; k < 300; ++k) {
+    period();
+  }
+  EXPECT_NE(arm->fault(), ArmFault::kNone);  // stale feedback first, the heartbeat later
+  // Reset the latched fault: the stale joint keeps the arm from running again.
+  arm->reset();
+  period();
+  EXPECT_NE(arm->fault(), ArmFault::kNone);
+}
+
+}  // namespace
+}  // namespace antsm::node
