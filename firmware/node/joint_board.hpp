@@ -10,11 +10,15 @@
 //   3. watchdog: if no valid command arrived for 0x2120 SYNC periods while operation is
 //      enabled, the drive faults (EMCY 0x8250 RPDO timeout) and applies its reaction
 //      0x2121: torque off, or a viscous brake tau = -b q_dot capped at 0x2123; the fault is
-//      latched until a fault reset (controlword bit 7 rising edge);
+//      latched until a fault reset (controlword bit 7 rising edge); on_tick applies the same
+//      limit in time, (0x2120 + 1) cycle periods, so a master that stops sending SYNC
+//      cannot leave a torque applied;
 //   4. apply the torque: the target 0x6071 (per mille of 0x6076) clipped to 0x6072 in
 //      operation enabled, zero otherwise; the position guard 0x607D removes any torque that
 //      drives the joint further past a software limit and sends EMCY 0x8612 once per
 //      excursion (statusword bit 11 while outside).
+// Leaving NMT operational removes the torque, clears the target and disables the drive
+// (switch on disabled, as 0x6007 option 2), so a restart needs the enable sequence again.
 // Invalid frames are counted and ignored: wrong DLC or out-of-range torques in the command
 // PDO (a missing command then shows as a watchdog expiry), malformed NMT, short SDO.
 // Single precision (the board is a Cortex-M4F).
@@ -81,7 +85,7 @@ class JointBoard {
     }
     if (n != protocol::NmtResult::kNotNmt) {
       if (!nmt_.pdo_allowed()) {
-        io_.apply_torque(0.0F);  // leaving operational: no process data, no torque
+        leave_operational();
       }
       return;
     }
@@ -94,7 +98,7 @@ class JointBoard {
     }
     if (f.id == static_cast<std::uint32_t>(od_.get(od::kRpdo1Communication, 1)) &&
         nmt_.pdo_allowed()) {
-      on_command(f);
+      on_command(f, now);
       return;
     }
     if (nmt_.sdo_allowed()) {
@@ -105,11 +109,19 @@ class JointBoard {
     }
   }
 
-  // Heartbeat production; call at least every millisecond.
+  // Heartbeat production and the time-based watchdog; call at least every millisecond.
+  // Without this check a master that stopped sending SYNC would leave the last torque
+  // applied, since the period-counting watchdog only advances on SYNC.
   void on_tick(TimeNs now) {
     heartbeat_.set_period_ms(static_cast<std::uint16_t>(od_.get(od::kProducerHeartbeat)));
     if (heartbeat_.due(now)) {
       send(protocol::heartbeat_frame(nmt_.node_id(), nmt_.state()));
+    }
+    const TimeNs allowed = (od_.get(od::kWatchdogPeriods) + 1) * od_.get(od::kCyclePeriod) * 1000;
+    if (power_.torque_enabled() && now - last_command_ns_ > allowed) {
+      watchdog_expired(now);
+      apply_torque(io_.encoder_counts(), now);
+      publish_statusword();
     }
   }
 
@@ -128,7 +140,7 @@ class JointBoard {
   }
   float rated_nm() const { return static_cast<float>(od_.get(od::kRatedTorque)) * 1e-3F; }
 
-  void on_command(const hal::Frame& f) {
+  void on_command(const hal::Frame& f, TimeNs now) {
     const auto d =
         protocol::decode_command(f, f.id, static_cast<std::uint16_t>(od_.get(od::kMaxTorque)));
     if (d.error != protocol::PdoError::kNone) {
@@ -137,6 +149,7 @@ class JointBoard {
     }
     ++counters_.commands;
     periods_without_command_ = 0;
+    last_command_ns_ = now;
     const auto slot = static_cast<std::size_t>(od_.get(od::kCommandSlot));
     od_.set(od::kTargetTorque, 0, d.command.torque_permille[slot]);
     od_.set(od::kControlword, 0, d.command.controlword);
@@ -146,6 +159,9 @@ class JointBoard {
 
   void on_sync(TimeNs now) {
     ++counters_.syncs;
+    if (!power_.torque_enabled()) {
+      last_command_ns_ = now;  // the time-based watchdog starts with operation enabled
+    }
     const std::int32_t counts = io_.encoder_counts();
     const float period_s = static_cast<float>(od_.get(od::kCyclePeriod)) * 1e-6F;
     velocity_ = last_counts_valid_
@@ -163,6 +179,20 @@ class JointBoard {
         nmt_.node_id(), {counts, v.value, static_cast<std::uint16_t>(od_.get(od::kStatusword))}));
   }
 
+  // NMT left operational (stop, pre-operational): no process data means no torque. As with
+  // abort connection option code 2 (0x6007, disable voltage) the drive goes to switch on
+  // disabled and forgets its target, so a later start needs the enable sequence again.
+  void leave_operational() {
+    io_.apply_torque(0.0F);
+    applied_nm_ = 0.0F;
+    od_.set(od::kTargetTorque, 0, 0);
+    if (power_.state() != protocol::PowerState::kFault &&
+        power_.state() != protocol::PowerState::kFaultReactionActive) {
+      power_.on_controlword(protocol::controlword::kDisableVoltageCmd);
+    }
+    publish_statusword();
+  }
+
   void watchdog(TimeNs now) {
     if (!power_.torque_enabled()) {
       periods_without_command_ = 0;
@@ -171,6 +201,10 @@ class JointBoard {
     if (++periods_without_command_ <= od_.get(od::kWatchdogPeriods)) {
       return;
     }
+    watchdog_expired(now);
+  }
+
+  void watchdog_expired(TimeNs now) {
     ++counters_.watchdog_expiries;
     power_.fault();
     emergency(protocol::emcy_code::kRpdoTimeout,
@@ -250,6 +284,7 @@ class JointBoard {
   JointBoardDictionary od_{};
   JointBoardCounters counters_{};
   std::int32_t last_counts_ = 0;
+  TimeNs last_command_ns_ = 0;
   std::int32_t periods_without_command_ = 0;
   float velocity_ = 0.0F;
   float applied_nm_ = 0.0F;

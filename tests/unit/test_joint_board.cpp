@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 namespace antsm::node {
@@ -226,6 +227,32 @@ TEST_F(JointBoardTest, QuickStopRemovesTorqueAndEndsInSwitchOnDisabled) {
   period(500, protocol::controlword::kQuickStopCmd);
   EXPECT_EQ(joint.torque, 0.0F);
   EXPECT_EQ(board.power_state(), protocol::PowerState::kSwitchOnDisabled);
+}
+
+TEST_F(JointBoardTest, NoSyncAtAllStillTripsTheWatchdog) {
+  // The master dies: no SYNC, no command. The period watchdog cannot count; the time-based
+  // one in on_tick faults after (0x2120 + 1) cycle periods.
+  enable();
+  period(500, protocol::controlword::kEnableOperationCmd);
+  EXPECT_FLOAT_EQ(joint.torque, 0.15F);
+  board.on_tick(now + 3 * kMs);
+  EXPECT_EQ(board.power_state(), protocol::PowerState::kOperationEnabled);
+  board.on_tick(now + 5 * kMs);
+  EXPECT_EQ(board.power_state(), protocol::PowerState::kFault);
+  EXPECT_EQ(board.counters().watchdog_expiries, 1U);
+  EXPECT_LE(std::abs(joint.torque), 0.09F);  // the brake, capped
+}
+
+TEST_F(JointBoardTest, RestartAfterNmtStopNeedsTheEnableSequenceAgain) {
+  enable();
+  period(500, protocol::controlword::kEnableOperationCmd);
+  board.on_frame(protocol::nmt_command_frame(protocol::NmtCommand::kEnterPreOperational, 0), now);
+  EXPECT_EQ(joint.torque, 0.0F);
+  EXPECT_EQ(board.power_state(), protocol::PowerState::kSwitchOnDisabled);
+  board.on_frame(protocol::nmt_command_frame(protocol::NmtCommand::kStart, 0), now);
+  now += kMs;
+  board.on_frame(sync(), now);  // the old target must not come back
+  EXPECT_EQ(joint.torque, 0.0F);
 }
 
 TEST_F(JointBoardTest, FullMailboxesAreCounted) {
