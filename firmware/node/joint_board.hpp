@@ -12,7 +12,7 @@
 //      0x2121: torque off, or a viscous brake tau = -b q_dot capped at 0x2123; the fault is
 //      latched until a fault reset (controlword bit 7 rising edge); on_tick applies the same
 //      limit in time, (0x2120 + 1) cycle periods, so a master that stops sending SYNC
-//      cannot leave a torque applied;
+//      cannot leave a torque applied (torque off there: no SYNC, no velocity for a brake);
 //   4. apply the torque: the target 0x6071 (per mille of 0x6076) clipped to 0x6072 in
 //      operation enabled, zero otherwise; the position guard 0x607D removes any torque that
 //      drives the joint further past a software limit and sends EMCY 0x8612 once per
@@ -120,7 +120,10 @@ class JointBoard {
     const TimeNs allowed = (od_.get(od::kWatchdogPeriods) + 1) * od_.get(od::kCyclePeriod) * 1000;
     if (power_.torque_enabled() && now - last_command_ns_ > allowed) {
       watchdog_expired(now);
-      apply_torque(io_.encoder_counts(), now);
+      // Without SYNC the velocity is not sampled, so a viscous brake would act on a stale
+      // value (and keep pushing once the joint stops): the reaction here is torque off.
+      io_.apply_torque(0.0F);
+      applied_nm_ = 0.0F;
       publish_statusword();
     }
   }

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <vector>
 
 namespace antsm::node {
@@ -240,7 +239,9 @@ TEST_F(JointBoardTest, NoSyncAtAllStillTripsTheWatchdog) {
   board.on_tick(now + 5 * kMs);
   EXPECT_EQ(board.power_state(), protocol::PowerState::kFault);
   EXPECT_EQ(board.counters().watchdog_expiries, 1U);
-  EXPECT_LE(std::abs(joint.torque), 0.09F);  // the brake, capped
+  EXPECT_EQ(joint.torque, 0.0F);  // torque off: without SYNC there is no velocity to brake on
+  board.on_tick(now + 50 * kMs);
+  EXPECT_EQ(joint.torque, 0.0F);
 }
 
 TEST_F(JointBoardTest, RestartAfterNmtStopNeedsTheEnableSequenceAgain) {
