@@ -30,6 +30,12 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(firmware)
 
+# Cortex-M: the board support, the images and the on-target tests (toolchain/README.md).
+if(CMAKE_CROSSCOMPILING)
+  add_subdirectory(toolchain)
+  add_subdirectory(tests/target)
+endif()
+
 if(ANTSM_HOST)
   enable_testing()
   add_subdirectory(hal)

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the build needs, and nothing else.
 # Idempotent: when everything is present it only queries dpkg and exits.
-# Usage: scripts/bootstrap.sh [host|vcan|all]   (default: host)
-#   host: compilers, libraries and tools for building and unit-testing.
-#   vcan: what tests/vcan needs to boot its own small Linux VM with vcan0
-#         (qemu, busybox-static for the initramfs, can-utils, iproute2, ...).
-#   all:  host + vcan.
+# Usage: scripts/bootstrap.sh [host|vcan|target|all]   (default: host)
+#   host:   compilers, libraries and tools for building and unit-testing.
+#   vcan:   what tests/vcan needs to boot its own small Linux VM with vcan0
+#           (qemu, busybox-static for the initramfs, can-utils, iproute2, ...).
+#   target: the Cortex-M cross toolchain with newlib and QEMU's Arm system emulator
+#           (toolchain/README.md, scripts/run_target_checks.sh).
+#   all:    host + vcan + target.
 set -euo pipefail
 
 profile="${1:-host}"
@@ -35,11 +37,22 @@ vcan_packages=(
   apt dpkg coreutils util-linux dash
 )
 
+# toolchain/: arm-none-eabi GCC 12, newlib (with nano) and libstdc++ for it, QEMU's mps2
+# machines; the host side of the target checks needs cmake, ninja, python3 and valgrind.
+target_packages=(
+  gcc-arm-none-eabi
+  libnewlib-arm-none-eabi
+  libstdc++-arm-none-eabi-newlib
+  qemu-system-arm
+  cmake ninja-build g++ libeigen3-dev python3 valgrind
+)
+
 case "$profile" in
-  host) packages=("${host_packages[@]}") ;;
-  vcan) packages=("${vcan_packages[@]}") ;;
-  all)  packages=("${host_packages[@]}" "${vcan_packages[@]}") ;;
-  *) echo "bootstrap: unknown profile '$profile' (expected: host, vcan or all)" >&2; exit 2 ;;
+  host)   packages=("${host_packages[@]}") ;;
+  vcan)   packages=("${vcan_packages[@]}") ;;
+  target) packages=("${target_packages[@]}") ;;
+  all)    packages=("${host_packages[@]}" "${vcan_packages[@]}" "${target_packages[@]}") ;;
+  *) echo "bootstrap: unknown profile '$profile' (expected: host, vcan, target or all)" >&2; exit 2 ;;
 esac
 
 missing=()

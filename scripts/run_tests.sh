@@ -4,7 +4,8 @@
 # benchmark smoke runs, the firmware link check), build and test the ASan+UBSan build (unit
 # and component tests; not the scenario specs, which are full SIL runs and 10x slower there,
 # nor the benchmarks), the vcan suite (the node processes over SocketCAN, in a VM when the
-# kernel has no CAN), the fuzz targets for a bounded time, then clang-tidy.
+# kernel has no CAN), the Cortex-M builds with their checks under QEMU (toolchain/README.md),
+# the fuzz targets for a bounded time, then clang-tidy.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -27,6 +28,9 @@ stage "test host-release" ctest --preset host-release -j "$(nproc)"
 # The nodes as processes over SocketCAN on vcan0: natively where the kernel has CAN, else in
 # the project's QEMU Linux VM (tests/vcan/README.md).
 stage "vcan suite" tests/vcan/run_vcan_suite.sh --bin-dir build/host-release/vcan-bin
+# The firmware for the Cortex-M7 and Cortex-M4F: on-target tests and both images under QEMU,
+# no heap, size and stack budgets, instructions per control step (toolchain/README.md).
+stage "target checks" scripts/run_target_checks.sh
 stage "configure host-asan" cmake --preset host-asan
 stage "build host-asan" cmake --build --preset host-asan
 stage "test host-asan" ctest --preset host-asan -j "$(nproc)"

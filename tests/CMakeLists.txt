@@ -35,6 +35,13 @@ add_test(NAME bench_sil_smoke COMMAND antsm_bench_sil --benchmark_min_time=0.001
 set_tests_properties(bench_sil_smoke PROPERTIES LABELS "bench")
 endif()
 
+# The host side of the Cortex-M timing campaign (tests/target, counted by callgrind in
+# scripts/run_target_checks.sh); on in the host-release preset.
+option(ANTSM_STEP_COUNTS "Build tests/target's host step-count program" OFF)
+if(ANTSM_STEP_COUNTS)
+  add_subdirectory(target)
+endif()
+
 # House rules of DESIGN.md that a compiler does not check.
 add_test(NAME firmware_layering COMMAND "${PROJECT_SOURCE_DIR}/scripts/check_layers.sh" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(firmware_layering PROPERTIES LABELS "unit")
