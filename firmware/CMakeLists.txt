@@ -10,6 +10,7 @@ set(antsm_firmware_sources
   protocol/instantiations.cpp
   node/instantiations.cpp
   control/teleop/instantiations.cpp
+  control/smms/instantiations.cpp
 )
 list(TRANSFORM antsm_firmware_sources PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 set_property(GLOBAL PROPERTY ANTSM_FIRMWARE_SOURCES "${antsm_firmware_sources}")

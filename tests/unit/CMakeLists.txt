@@ -47,6 +47,13 @@ set(antsm_unit_sources
   test_teleop_ntsm_no_self_delay.cpp
   test_teleop_p_like.cpp
   test_teleop_condition.cpp
+  test_smms_object_grasp.cpp
+  test_smms_wrench_allocation.cpp
+  test_smms_internal_wrench.cpp
+  test_smms_wrench_estimation.cpp
+  test_smms_joint_impedance.cpp
+  test_smms_master_ntsm.cpp
+  test_smms_cooperative_ntsm.cpp
 )
 add_executable(antsm_unit_tests ${antsm_unit_sources})
 target_link_libraries(antsm_unit_tests PRIVATE antsm::firmware antsm_test_support antsm_warnings
