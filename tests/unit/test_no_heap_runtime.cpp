@@ -5,6 +5,13 @@
 #include "firmware/control/joint_pd.hpp"
 #include "firmware/control/neighbour_selection.hpp"
 #include "firmware/control/ntsm.hpp"
+#include "firmware/control/smms/cooperative_ntsm.hpp"
+#include "firmware/control/smms/wrench_allocation.hpp"
+#include "firmware/control/teleop/force_estimator.hpp"
+#include "firmware/control/teleop/force_predictor.hpp"
+#include "firmware/control/teleop/impedance_reference.hpp"
+#include "firmware/control/teleop/master_adaptive_ntsm.hpp"
+#include "firmware/control/teleop/slave_adaptive_ntsm.hpp"
 #include "firmware/estimation/energy_index.hpp"
 #include "firmware/estimation/joint_state_estimator.hpp"
 #include "firmware/math/delay_line.hpp"
@@ -214,6 +221,62 @@ TEST_F(NoHeap, EstimationAndSelectionSteps) {
     sel.apply(gated);
     tau = ntsm.step(gated).tau;
     sink += tau.sum() + energy.index();
+  }
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+TEST_F(NoHeap, TeleoperationAndCooperationSteps) {
+  // Chapter 6: the slave's estimator and law, the master's predictor, reference and law; chapter
+  // 7: a follower's full-pose law and the wrench allocation of Lemma 7.1 for two arms.
+  using namespace control;
+  static auto estimator = *teleop::ForceEstimator<3>::create(teleop::ForceEstimatorConfig{});
+  static auto reference =
+      *teleop::ImpedanceReference<3>::create(teleop::ImpedanceConfig<3>{}, Vec3(0.2, 0.0, 0.0));
+  teleop::MasterAdaptiveNtsmConfig mc;
+  mc.acceleration_filter_s = 0.02;
+  static teleop::MasterAdaptiveNtsm<model::PhantomOmni> master(model::PhantomOmni(), mc);
+  static teleop::SlaveAdaptiveNtsm<model::PhantomOmni> slave(model::PhantomOmni(),
+                                                             teleop::SlaveAdaptiveNtsmConfig{});
+  static teleop::ForcePredictor<3> predictor;
+  static auto follower =
+      *smms::CooperativeNtsm<model::PhantomOmni>::create(model::PhantomOmni(), {});
+  static auto allocation = *smms::WrenchAllocation<2>::create(smms::AllocationConfig<2>::equal());
+  double sink = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const TimeNs now = k * 1'000'000LL;
+    const Vec3 q(0.1, 0.8 + 1e-3 * (k % 5), -1.2);
+    const Vec3 qd(0.05, -0.02, 0.01);
+    const auto e = estimator.step(now, Vec3(0.2, 0.0, 0.05), Vec3::Zero(), Vec3(0.02, 0.0, 0.0));
+    teleop::EnvironmentPacket<3> packet;
+    packet.theta = e.theta;
+    packet.sent = now;
+    packet.valid = true;
+    predictor.receive(packet);
+    const auto f = predictor.step(now, Vec3(0.2, 0.0, 0.05), Vec3::Zero());
+    const auto r = reference.step(now, Vec3(0.1, 0.0, 0.0), f.predicted);
+    teleop::MasterInput<3> mi;
+    mi.now = now;
+    mi.q = q;
+    mi.qd = qd;
+    mi.reference = r.reference;
+    const auto mo = master.step(mi);
+    teleop::SlaveInput<3> si;
+    si.now = now;
+    si.q = q;
+    si.qd = qd;
+    si.master = {1.0, mo.published, now - 300'000'000LL, true};
+    sink += mo.tau.sum() + slave.step(si).tau.sum();
+    smms::CooperativeNtsmInput<3> ci;
+    ci.now = now;
+    ci.q = q;
+    ci.qd = qd;
+    ci.target.weight = 1.0;
+    ci.target.valid = true;
+    ci.target.motion.pose << 0.2, 0.0, 0.05, 1.0, 0.0, 0.0, 0.0;
+    sink += follower.step(ci).tau.sum();
+    const auto h = allocation.allocate({Vec3(0.05, 0.0, 0.0), Vec3(-0.05, 0.0, 0.0)},
+                                       (Vec6() << 0.0, 0.0, 4.4, 0.0, 0.0, 0.0).finished());
+    sink += h.wrench[0].sum();
   }
   EXPECT_TRUE(std::isfinite(sink));
 }

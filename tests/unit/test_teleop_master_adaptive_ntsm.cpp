@@ -263,5 +263,65 @@ TEST(TeleopMasterAntsm, ExactModelStaysOnTheReference) {
   EXPECT_LT(worst, 1e-5);
 }
 
+// Holds the master on a fixed reference for 3 s on the true Omni and returns the acceleration
+// it publishes at the end.
+Vec3 published_at_rest(MasterAdaptiveNtsm<Nominal>& law, const Vec3& q0) {
+  OmniPlant plant;
+  plant.q = q0;
+  MasterInput<3> in;
+  in.reference.x = plant.position();
+  MasterOutput<3> out;
+  for (int n = 0; n < 3000; ++n) {
+    in.now = n * kPeriod;
+    in.q = plant.q;
+    in.qd = plant.qd;
+    out = law.step(in);
+    plant.advance(out.tau, Vec3::Zero(), to_seconds(kPeriod));
+  }
+  EXPECT_LT((plant.position() - in.reference.x).norm(), 5e-3);  // held near the reference
+  return out.published.acceleration();
+}
+
+TEST(TeleopMasterAntsm, PublishesTheDifferentiatedAccelerationWhenAsked) {
+  // §6.2.3 acquires x_m_ddot "by time derivative". Held at rest with half-known dynamics, the
+  // law supplies the true gravity G through its switching term, and the model estimate (5.8)
+  // reads M_bar_x^-1 (G - G_bar) mapped to task space: metres per second squared of bias for
+  // an arm that does not move. The filtered derivative of the velocity stays near zero; on a
+  // velocity ramp it follows the first-order filter of its time constant exactly.
+  const Vec3 q0(0.2, 0.5, -0.9);
+  MasterAdaptiveNtsmConfig model_based = thesis_gains();
+  model_based.switching.delta = 0.005;
+  MasterAdaptiveNtsmConfig derived = model_based;
+  derived.acceleration_filter_s = 0.02;
+  MasterAdaptiveNtsm<Nominal> a(half_model(), model_based);
+  MasterAdaptiveNtsm<Nominal> b(half_model(), derived);
+  const double model_bias = published_at_rest(a, q0).norm();
+  const double derivative = published_at_rest(b, q0).norm();
+  EXPECT_GT(model_bias, 1.0);               // 3.6 m/s^2 measured
+  EXPECT_LT(derivative, 0.1 * model_bias);  // 0.05 m/s^2: the boundary layer's chatter
+  const PhantomOmni omni;
+  MasterInput<3> in;
+  in.q = q0;
+  in.reference.x = omni.forward_kinematics(q0).p;
+  // Joint 1 turning at a rate that grows linearly: the derivative of the published task
+  // velocity, filtered with tau = 0.02 s, against the same recurrence evaluated here.
+  MasterAdaptiveNtsm<Nominal> c(half_model(), derived);
+  Vec3 filtered = Vec3::Zero();
+  Vec3 last_velocity = Vec3::Zero();
+  const double dt = to_seconds(kPeriod);
+  for (int n = 0; n < 200; ++n) {
+    in.now = n * kPeriod;
+    in.qd = Vec3(0.5 * to_seconds(in.now), 0.0, 0.0);
+    const MasterOutput<3> out = c.step(in);
+    const Vec3 v = out.published.velocity();
+    if (n > 0) {
+      filtered += dt / (0.02 + dt) * ((v - last_velocity) / dt - filtered);
+    }
+    last_velocity = v;
+    ASSERT_LT((out.published.acceleration() - filtered).norm(), 1e-12) << "step " << n;
+  }
+  EXPECT_GT(filtered.norm(), 0.01);  // the ramp is seen
+}
+
 }  // namespace
 }  // namespace antsm::control::teleop

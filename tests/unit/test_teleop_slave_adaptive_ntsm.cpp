@@ -336,5 +336,37 @@ TEST(TeleopSlaveAntsm, MixedFeedbackRemovesThePhaseShiftOfTheBaseline) {
   EXPECT_LT(a.late_error, 0.6 * b.late_error);
 }
 
+TEST(TeleopSlaveAntsm, FeedbackWithoutSelfDelayUsesTheCurrentPosition) {
+  // Fig. 6.2 Cases I-II: e_p = x_s(t) - x_m(t - T1) instead of x_s(t - T_bar) - x_m(t - T1).
+  // The slave moves along joint 1 for more than T_bar; the two feedback types then differ by
+  // x_s(t) - x_s(t - T_bar), which the test computes from the forward kinematics.
+  const PhantomOmni omni;
+  SlaveAdaptiveNtsmConfig mixed_cfg = thesis_gains();
+  SlaveAdaptiveNtsmConfig plain_cfg = thesis_gains();
+  plain_cfg.feedback = FeedbackType::kNoSelfDelay;
+  SlaveAdaptiveNtsm<PhantomOmni> mixed(omni, mixed_cfg);
+  SlaveAdaptiveNtsm<PhantomOmni> plain(omni, plain_cfg);
+  const Vec3 x_m = omni.forward_kinematics(Vec3(0.55, 0.45, -0.65)).p;
+  const auto q_at = [](double t) { return Vec3(0.3 + 0.2 * t, 0.6, -1.0); };
+  SlaveOutput<3> om;
+  SlaveOutput<3> op;
+  const int steps = 500;  // 0.5 s > T_bar = 0.3 s
+  for (int n = 0; n <= steps; ++n) {
+    SlaveInput<3> in;
+    in.now = n * kPeriod;
+    in.q = q_at(to_seconds(in.now));
+    in.qd = Vec3(0.2, 0.0, 0.0);
+    in.master = {1.0, master_state(x_m, Vec3::Zero(), Vec3::Zero()), in.now, true};
+    om = mixed.step(in);
+    op = plain.step(in);
+  }
+  const double t = to_seconds(steps * kPeriod);
+  const Vec3 now_p = omni.forward_kinematics(q_at(t)).p;
+  const Vec3 past_p = omni.forward_kinematics(q_at(t - 0.3)).p;
+  EXPECT_LT((op.e_p - (now_p - x_m)).norm(), 1e-12);
+  EXPECT_LT((om.e_p - (past_p - x_m)).norm(), 1e-9);  // the history's interpolation
+  EXPECT_GT((om.e_p - op.e_p).norm(), 0.01);
+}
+
 }  // namespace
 }  // namespace antsm::control::teleop

@@ -35,6 +35,12 @@ struct MasterAdaptiveNtsmConfig {
   double theta0 = 0.0;
   double theta_max = kUnboundedTheta;
   bool adapt = true;
+  // The acceleration published for the slave's feedforward: 0 gives the nominal-model estimate
+  // (5.8); tau > 0 the time derivative of x_m_dot through a first-order filter of time constant
+  // tau (s), as §6.2.3 acquires it ("by time derivative", (6.16)). Under the 50 % uncertainty
+  // of §6.3 the model estimate of a master at rest is M_bar^-1 (G - G_bar), metres per second
+  // squared of bias that (6.16) turns into switching gain on the slave.
+  double acceleration_filter_s = 0.0;
 };
 
 template <int N>
@@ -116,6 +122,9 @@ class MasterAdaptiveNtsm {
     out.published.theta_hat = out.theta_hat;
     out.published.regressor = out.regressor;
     out.published.inertia_pinv_norm = out.inertia_pinv_norm;
+    if (config_.acceleration_filter_s > 0.0) {
+      out.published.pose_accel.template head<3>() = differentiated_acceleration(x_dot, dt);
+    }
     return out;
   }
 
@@ -123,12 +132,26 @@ class MasterAdaptiveNtsm {
   const MasterAdaptiveNtsmConfig& config() const { return config_; }
 
  private:
+  // x_m_ddot by the filtered difference of x_m_dot (zero on the first call).
+  Vec3 differentiated_acceleration(const Vec3& x_dot, double dt) {
+    if (dt > 0.0 && velocity_primed_) {
+      const double k = dt / (config_.acceleration_filter_s + dt);
+      acceleration_ += k * ((x_dot - last_velocity_) / dt - acceleration_);
+    }
+    last_velocity_ = x_dot;
+    velocity_primed_ = true;
+    return acceleration_;
+  }
+
   A model_;
   MasterAdaptiveNtsmConfig config_;
   AdaptiveEstimate theta_;
   TimeNs t0_ = 0;
   TimeNs last_ = 0;
+  Vec3 last_velocity_ = Vec3::Zero();
+  Vec3 acceleration_ = Vec3::Zero();
   bool started_ = false;
+  bool velocity_primed_ = false;
 };
 
 }  // namespace antsm::control::teleop

@@ -47,6 +47,9 @@ struct SlaveAdaptiveNtsmConfig {
   double theta0 = 0.0;
   double theta_max = kUnboundedTheta;
   bool environment_compensation = true;  // the + f_e of (6.18)
+  // kMixedInexact: (6.13). kNoSelfDelay: e_p = x_s(t) - x_m(t - T1), the "feedback without
+  // self-delays" of Fig. 6.2 Cases I-II, with the same adaptive law and bounds.
+  FeedbackType feedback = FeedbackType::kMixedInexact;
 };
 
 struct SlaveBounds {
@@ -108,7 +111,7 @@ class SlaveAdaptiveNtsm {
     follower.leader = in.master;
     follower.leader.weight = 1.0;
     const FeedbackSignals<kTaskDim> f = mixed_feedback<kTaskDim>(
-        FeedbackType::kMixedInexact, config_.nominal_delay, self, history_, follower);  // (6.13)
+        config_.feedback, config_.nominal_delay, self, history_, follower);  // (6.13)
     out.history_short = f.history_short;
     out.kappa = config_.kappa.at(to_seconds(in.now - t0_));
     out.regressor = model::uncertainty_regressor<3>(Vec3(tj.pose.template head<3>()),
