@@ -81,6 +81,12 @@ bool group_has_reference(const Scenario& base, const std::string& group,
   });
 }
 
+// A run-level metric (a key of the whole run such as "teleop.error.mean") has one column;
+// any other metric is per agent ("agents.<name>.<metric>").
+bool run_level(const std::string& metric) {
+  return metric.rfind("teleop.", 0) == 0;
+}
+
 void write_group_header(std::ostringstream& m, const Scenario& base, const std::string& group,
                         const std::vector<std::string>& metrics) {
   m << "| case |";
@@ -89,6 +95,11 @@ void write_group_header(std::ostringstream& m, const Scenario& base, const std::
     if (group_has_reference(base, group, metric)) {
       m << " " << metric << " thesis |";
       ++cols;
+    }
+    if (run_level(metric)) {
+      m << " " << metric << " ours |";
+      ++cols;
+      continue;
     }
     for (const auto& a : base.report.agents) {
       m << " " << metric << " " << a << " |";
@@ -109,6 +120,10 @@ void write_case_row(std::ostringstream& m, const Scenario& base, const CaseSpec&
     if (group_has_reference(base, c.group, metric)) {
       const ThesisReference* ref = reference(c, metric);
       m << " " << (ref != nullptr ? num(ref->value) : "") << " |";
+    }
+    if (run_level(metric)) {
+      m << " " << value(r, metric) << " |";
+      continue;
     }
     for (const auto& a : base.report.agents) {
       m << " " << value(r, "agents." + a + "." + metric) << " |";

@@ -2,6 +2,7 @@
 
 #include "sil/report/atomic_file.hpp"
 #include "sil/report/plotter.hpp"
+#include "sil/report/teleop_report.hpp"
 
 #include <toml++/toml.h>
 
@@ -44,6 +45,24 @@ toml::table box_table(const BoxStats& b) {
                      {"min", b.min},
                      {"max", b.max},
                      {"outliers", static_cast<std::int64_t>(b.outliers)}};
+}
+
+}  // namespace
+
+namespace {
+
+// The per-link figures and, for a teleoperation run, the "teleop.*" keys.
+void add_run_level_values(std::map<std::string, double>& v, const RunResult& r) {
+  for (const auto& l : r.links) {
+    const std::string p = "links." + l.from + "_to_" + l.to + ".";
+    v[p + "loss_rate"] = l.stats.loss_rate();
+    v[p + "mean_burst"] = l.stats.mean_burst();
+    v[p + "mean_delay_s"] = l.stats.mean_delay_s();
+    v[p + "max_age_s"] = l.max_age_s;
+  }
+  if (r.teleop) {
+    add_teleop_values(v, *r.teleop);
+  }
 }
 
 }  // namespace
@@ -119,13 +138,7 @@ std::map<std::string, double> summary_values(const Scenario& sc, const RunResult
   v["agents.all.error.iqr"] = r.pooled_error.iqr;
   v["agents.all.error.max"] = r.pooled_error.max;
   v["agents.all.error.outliers"] = static_cast<double>(r.pooled_error.outliers);
-  for (const auto& l : r.links) {
-    const std::string p = "links." + l.from + "_to_" + l.to + ".";
-    v[p + "loss_rate"] = l.stats.loss_rate();
-    v[p + "mean_burst"] = l.stats.mean_burst();
-    v[p + "mean_delay_s"] = l.stats.mean_delay_s();
-    v[p + "max_age_s"] = l.max_age_s;
-  }
+  add_run_level_values(v, r);
   return v;
 }
 
@@ -185,11 +198,22 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
                                  {"wall_s", r.wall_s},
                                  {"realtime_factor", r.wall_s > 0 ? r.simulated_s / r.wall_s : 0.0},
                                  {"control_steps", static_cast<std::int64_t>(r.control_steps)}});
-  root.insert("graph",
-              toml::table{{"leader_globally_reachable", r.graph.leader_globally_reachable},
-                          {"followers_strongly_connected", r.graph.followers_strongly_connected},
-                          {"followers_weakly_connected", r.graph.followers_weakly_connected},
-                          {"followers_balanced", r.graph.followers_balanced}});
+  if (r.teleop) {  // the fixed master-slave pair: no graph; the chapter-6 figures instead
+    std::map<std::string, double> t;
+    add_teleop_values(t, *r.teleop);
+    toml::table tt{
+        {"scheme", r.teleop->scheme}, {"master", r.teleop->master}, {"slave", r.teleop->slave}};
+    for (const auto& [k, value] : t) {
+      tt.insert(k.substr(std::string("teleop.").size()), value);
+    }
+    root.insert("teleop", tt);
+  } else {
+    root.insert("graph",
+                toml::table{{"leader_globally_reachable", r.graph.leader_globally_reachable},
+                            {"followers_strongly_connected", r.graph.followers_strongly_connected},
+                            {"followers_weakly_connected", r.graph.followers_weakly_connected},
+                            {"followers_balanced", r.graph.followers_balanced}});
+  }
   toml::table agents;
   for (const auto& a : r.agents) {
     agents.insert(a.name, agent_table(a));
@@ -291,6 +315,9 @@ void write_estimation_section(std::ostream& m, const RunResult& r) {
 }  // namespace
 
 std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_plots) {
+  if (r.teleop) {
+    return teleop_report_markdown(sc, r, with_plots);
+  }
   std::ostringstream m;
   m << "# " << sc.name << "\n\n";
   if (!sc.description.empty()) {
@@ -452,16 +479,21 @@ void write_plots(const Scenario& sc, const Columns& cols, const std::filesystem:
 
 }  // namespace
 
-void write_run_outputs(const Simulation& sim, const std::filesystem::path& dir, bool plots) {
-  const Scenario& sc = sim.scenario();
-  const RunResult& r = sim.result();
+void write_run_outputs(const Scenario& sc, const RunResult& r, const CsvTable& timeseries,
+                       const std::filesystem::path& dir, bool plots) {
   std::filesystem::create_directories(dir);
-  sim.timeseries().write(dir / "timeseries.csv");
+  timeseries.write(dir / "timeseries.csv");
   write_file_atomically(dir / "summary.json", summary_json(sc, r));
-  if (plots) {
-    write_plots(sc, sim.timeseries().columns(), dir);
+  if (plots && r.teleop) {
+    write_teleop_plots(sc, dir);
+  } else if (plots) {
+    write_plots(sc, timeseries.columns(), dir);
   }
   write_file_atomically(dir / "report.md", report_markdown(sc, r, plots));
+}
+
+void write_run_outputs(const Simulation& sim, const std::filesystem::path& dir, bool plots) {
+  write_run_outputs(sim.scenario(), sim.result(), sim.timeseries(), dir, plots);
 }
 
 }  // namespace antsm::sil

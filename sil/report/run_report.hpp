@@ -22,6 +22,8 @@ std::string summary_json(const Scenario& sc, const RunResult& r);
 std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_plots);
 
 // Writes all outputs into dir (created if needed). Plots only when plots is true.
+void write_run_outputs(const Scenario& sc, const RunResult& r, const CsvTable& timeseries,
+                       const std::filesystem::path& dir, bool plots);
 void write_run_outputs(const Simulation& sim, const std::filesystem::path& dir, bool plots);
 
 }  // namespace antsm::sil

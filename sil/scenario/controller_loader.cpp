@@ -8,8 +8,6 @@
 
 namespace antsm::sil::detail {
 
-namespace {
-
 int read_alpha(TableReader& r) {
   // alpha as "7/5" (the thesis's notation) or as h of alpha = (2h+1)/(2h-1).
   if (r.has("alpha")) {
@@ -52,6 +50,18 @@ control::SwitchingGain read_gain(TableReader& r) {
   }
   return g;
 }
+
+control::Switching read_switching(TableReader& r) {
+  control::Switching s;
+  const std::string sw = r.choice_or("switching", "sign", {"sign", "saturation", "boundary_layer"});
+  s.kind = sw == "sign"         ? control::SwitchingKind::kSign
+           : sw == "saturation" ? control::SwitchingKind::kSaturation
+                                : control::SwitchingKind::kBoundaryLayer;
+  s.delta = r.number_or("delta", 0.08, Range{1e-9, 1e6});
+  return s;
+}
+
+namespace {
 
 // [controller.estimator], [controller.energy_index], [controller.selection] (§4.3).
 void read_estimation(TableReader& r, ControllerSpec& c) {
@@ -136,11 +146,7 @@ ControllerSpec read_controller(TableReader r) {
   c.alpha_h = read_alpha(r);
   c.beta = r.number_or("beta", 1.0, Range{1e-6, 1e6});
   c.gain = read_gain(r);
-  const std::string sw = r.choice_or("switching", "sign", {"sign", "saturation", "boundary_layer"});
-  c.switching.kind = sw == "sign"         ? control::SwitchingKind::kSign
-                     : sw == "saturation" ? control::SwitchingKind::kSaturation
-                                          : control::SwitchingKind::kBoundaryLayer;
-  c.switching.delta = r.number_or("delta", 0.08, Range{1e-9, 1e6});
+  c.switching = read_switching(r);
   c.nominal_delay_s = r.number_or("nominal_delay_s", 0.0, Range{0.0, 10.0, "s"});
   if (adaptive) {
     c.theta0 = r.number_or("theta0", 0.0, Range{0.0, 1e9});

@@ -1,5 +1,6 @@
 // The parts of the scenario reader that live in their own files (scenario_loader.cpp reads
-// the rest): the controller table, the cases of a scenario, and the CAN-node wiring keys.
+// the rest): the controller table, the teleoperation table, the cases of a scenario, and the
+// CAN-node wiring keys.
 #pragma once
 
 #include "firmware/model/arm_model.hpp"
@@ -14,6 +15,14 @@ namespace antsm::sil::detail {
 inline constexpr Range kAnyReal{-1e9, 1e9};
 
 ControllerSpec read_controller(TableReader r);
+// Keys shared by [controller] and [teleop]: alpha (or alpha_h), kappa with [.gain], switching
+// with delta.
+int read_alpha(TableReader& r);
+control::SwitchingGain read_gain(TableReader& r);
+control::Switching read_switching(TableReader& r);
+// [teleop] (chapter 6) and its checks against the arms (empty string: consistent).
+TeleopSpec read_teleop(TableReader r);
+std::string check_teleop(const Scenario& s);
 std::vector<ThesisReference> read_references(std::vector<TableReader> tables);
 std::vector<CaseSpec> read_cases(std::vector<TableReader> tables);
 std::vector<CaseSpec> expand_case_grid(TableReader g);

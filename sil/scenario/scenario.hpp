@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -147,6 +148,59 @@ struct ControllerSpec {
   SelectionSpec selection{};
 };
 
+// Chapter 6: a master arm moved by the operator through the impedance reference (6.9) and a
+// slave arm in contact with the environment, coupled by the delayed network in both
+// directions (T1 master to slave, T2 slave to master; [network.delay] gives both). The
+// scheme is ours (adaptive NTSM on both sides, force estimation (6.5)-(6.6) on the slave and
+// prediction (6.8) on the master) or a baseline of Table 6.1: the model-based NTSM of [108]
+// with feedback without self-delay and direct force transmission, or the P-like law of [88].
+enum class TeleopScheme : std::uint8_t { kAntsm, kNtsm, kPLike };
+
+const char* name_of(TeleopScheme s);
+
+// The [[arm]] uncertainty of a teleoperation run is read with Table 3.3 as the truth (the
+// device) and the laws' nominal model (1 - fraction) of it; the consensus runs scale the truth
+// up from Table 3.3 instead. Both are Delta M = fraction M_true; only the device limits
+// (Table 3.4) make the difference: a true Omni twice as heavy as Table 3.3 needs 0.26 of its
+// 0.29 N m on joint 2 to hold itself up.
+struct TeleopSpec {
+  std::string master;  // [[arm]] names
+  std::string slave;
+  // The target impedance (6.9), diagonal.
+  Vec3 inertia = Vec3::Ones();    // M_r
+  Vec3 damping = Vec3::Ones();    // C_r
+  Vec3 stiffness = Vec3::Zero();  // K_r (0: (6.9) as printed)
+  Vec3 bias = Vec3::Zero();       // g_r
+  // The P-like baseline, per joint.
+  Vec3 kp = Vec3::Zero();  // N m/rad
+  Vec3 kd = Vec3::Zero();  // N m s/rad
+  // The sliding-mode laws (ours and the NTSM baseline), the same gains on both sides (§6.3).
+  double beta = 1.0;
+  double theta0 = 0.0;
+  double theta_max = 1e300;
+  double nominal_delay_s = 0.3;    // T_bar of (6.13)
+  double delay_rate_bound = 1.0;   // D >= |delta1_dot| of (6.15)-(6.16)
+  double velocity_bound = 0.25;    // B_v of (6.21), m/s
+  double disturbance_bound = 0.0;  // the NTSM baseline's known bound D_rho, m/s^2
+  // The master's published acceleration: the filtered time derivative of x_m_dot with this
+  // time constant (s), or the nominal-model estimate (5.8) for 0.
+  double acceleration_filter_s = 0.02;
+  double human_scale = 1.0;        // k_sc1
+  double environment_scale = 1.0;  // k_sc2
+  // The force estimator (6.5)-(6.6).
+  double h0 = 1.0;
+  double forgetting_rate = 0.0;  // 1/s
+  control::SwitchingGain kappa{};
+  control::Switching switching{};
+  int alpha_h = 3;  // alpha = (2h+1)/(2h-1)
+  TeleopScheme scheme = TeleopScheme::kAntsm;
+  // The slave's feedback: mixed (6.13), or without self-delay (Fig. 6.2 Cases I and II).
+  control::FeedbackType slave_feedback = control::FeedbackType::kMixedInexact;
+  // g_r := k_sc1 f_h(0): the reference starts at rest where the operator holds the master.
+  bool balance_initial_force = false;
+  bool gravity_compensation = true;  // P-like
+};
+
 struct ThesisReference {
   std::string label;   // what the value is, e.g. "mean tracking error, T = 0.05 s"
   std::string metric;  // summary key it compares with, e.g. "agents.F1.error.mean"
@@ -198,6 +252,7 @@ struct Scenario {
   std::vector<ArmSpec> arms;
   NetworkSpec network;
   ControllerSpec controller;
+  std::optional<TeleopSpec> teleop;  // chapter 6: [teleop] instead of [leader] and [controller]
   std::vector<ThesisReference> references;
   std::vector<CaseSpec> cases;
   ReportSpec report;

@@ -33,6 +33,7 @@ using detail::kAnyReal;
 using detail::read_cases;
 using detail::read_controller;
 using detail::read_references;
+using detail::read_teleop;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr Range kProbability{0.0, 1.0};
@@ -350,10 +351,16 @@ GilbertElliottSpec read_loss(TableReader l, const std::string& file) {
   return loss;
 }
 
-NetworkSpec read_network(TableReader r, const std::string& file) {
+// A teleoperation run has the fixed master-slave pair, no graph: adjacency and leader weights
+// are then optional (and rejected by check_teleop if given).
+NetworkSpec read_network(TableReader r, const std::string& file, bool teleop) {
   NetworkSpec net;
-  net.adjacency = r.matrix("adjacency", Range{0.0, 1e6});
-  net.leader_weights = r.numbers("leader_weights", 0, Range{0.0, 1e6});
+  if (!teleop || r.has("adjacency")) {
+    net.adjacency = r.matrix("adjacency", Range{0.0, 1e6});
+  }
+  if (!teleop || r.has("leader_weights")) {
+    net.leader_weights = r.numbers("leader_weights", 0, Range{0.0, 1e6});
+  }
   net.packet_period_s = r.number_or("packet_period_s", 1e-3, Range{1e-5, 1.0, "s"});
   if (auto d = r.optional_table("delay")) {
     net.delay = read_delay(*d, file);
@@ -399,8 +406,9 @@ void check_estimation(const Scenario& s, const Fail& fail) {
   }
 }
 
-void cross_check(Scenario& s, TableReader& root) {
-  const auto fail = [&](const std::string& what) { throw ScenarioError(s.file + ": " + what); };
+// The checks common to consensus and teleoperation runs.
+template <typename Fail>
+void check_timing(const Scenario& s, const Fail& fail) {
   const double ratio = s.control_period_s / s.physics_step_s;
   if (std::fabs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
     fail("scenario.control_period_s = " + std::to_string(s.control_period_s) +
@@ -411,6 +419,22 @@ void cross_check(Scenario& s, TableReader& root) {
   if (std::fabs(pk - std::round(pk)) > 1e-9 || pk < 1.0) {
     fail("network.packet_period_s = " + std::to_string(s.network.packet_period_s) +
          " must be a whole multiple of scenario.control_period_s");
+  }
+  if (s.metrics_to_s <= s.metrics_from_s) {
+    fail("output.metrics_from_s = " + std::to_string(s.metrics_from_s) +
+         " must be before output.metrics_to_s = " + std::to_string(s.metrics_to_s));
+  }
+}
+
+void cross_check(Scenario& s) {
+  const auto fail = [&](const std::string& what) { throw ScenarioError(s.file + ": " + what); };
+  check_timing(s, fail);
+  if (s.teleop) {
+    const std::string e = detail::check_teleop(s);
+    if (!e.empty()) {
+      fail(e);
+    }
+    return;
   }
   if (s.arms.size() != s.network.leader_weights.size()) {
     fail("the scenario has " + std::to_string(s.arms.size()) + " [[arm]] tables but " +
@@ -456,11 +480,6 @@ void cross_check(Scenario& s, TableReader& root) {
   if (!wiring_error.empty()) {
     fail(wiring_error);
   }
-  if (s.metrics_to_s <= s.metrics_from_s) {
-    fail("output.metrics_from_s = " + std::to_string(s.metrics_from_s) +
-         " must be before output.metrics_to_s = " + std::to_string(s.metrics_to_s));
-  }
-  (void)root;
 }
 
 void read_run(TableReader r, Scenario& s) {
@@ -545,16 +564,32 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   }
   read_run(root.table("scenario"), s);
   read_output(root.optional_table("output"), s);
-  s.leader = read_leader(root.table("leader"), constants);
+  const bool teleop = root.has("teleop");
+  if (teleop) {  // chapter 6: the master, moved by the operator, is the slave's reference
+    for (const char* key : {"leader", "controller"}) {
+      if (root.has(key)) {
+        root.fail(key,
+                  "is given with [teleop]; expected only one of them (a teleoperation run "
+                  "has no virtual leader, and its laws are set in [teleop])");
+      }
+    }
+    root.known({"leader", "controller"});
+    s.teleop = read_teleop(root.table("teleop"));
+  } else {
+    root.known({"teleop"});
+    s.leader = read_leader(root.table("leader"), constants);
+  }
   auto arms = root.tables("arm");
   for (std::size_t i = 0; i < arms.size(); ++i) {
     s.arms.push_back(read_arm(arms[i], i, constants));
   }
-  s.network = read_network(root.table("network"), path);
-  s.controller = read_controller(root.table("controller"));
+  s.network = read_network(root.table("network"), path, teleop);
+  if (!teleop) {
+    s.controller = read_controller(root.table("controller"));
+  }
   read_cases_and_report(root, s);
   root.finish();
-  cross_check(s, root);
+  cross_check(s);
   return s;
 }
 

@@ -26,6 +26,7 @@
 #include "sil/plant/disturbance.hpp"
 #include "sil/plant/joint_sensor.hpp"
 #include "sil/scenario/scenario.hpp"
+#include "sil/sim/arm_setup.hpp"
 #include "sil/sim/leader.hpp"
 #include "sil/sim/node_bus.hpp"
 
@@ -114,10 +115,10 @@ class Follower final : public FollowerBase {
   using JointVector = typename A::JointVector;
 
   Follower(const Scenario& sc, const ArmSpec& arm, std::uint64_t seed, BusTap tap = {})
-      : plant_(plant_config(sc, arm)),
-        sensor_(sensor_spec(arm), stream_seed(seed, 1)),
-        fast_sensor_(sensor_spec(arm), stream_seed(seed, 4)),
-        disturbance_(disturbance_spec(arm), stream_seed(seed, 2), sc.control_period_s),
+      : plant_(plant_config<A>(sc, arm)),
+        sensor_(sensor_spec<kDof>(arm), stream_seed(seed, 1)),
+        fast_sensor_(sensor_spec<kDof>(arm), stream_seed(seed, 4)),
+        disturbance_(disturbance_spec<kDof>(arm), stream_seed(seed, 2), sc.control_period_s),
         human_force_(arm.human_force),
         diffusion_rng_(stream_seed(seed, 3)),
         control_period_s_(sc.control_period_s),
@@ -263,48 +264,6 @@ class Follower final : public FollowerBase {
     bus_->boot(sensor_.measure(plant_.q(), 0.0), velocity_sensor_ ? &qd : nullptr);
   }
 
-  static typename ArmPlant<A>::Config plant_config(const Scenario& sc, const ArmSpec& a) {
-    typename ArmPlant<A>::Config c;
-    c.true_scale = a.true_scale;
-    c.friction = a.friction;
-    c.friction_mapping = a.friction_mapping;
-    for (std::size_t k = 0; k < a.stiction.size() && k < static_cast<std::size_t>(kDof); ++k) {
-      c.stiction[k] = a.stiction[k];
-    }
-    c.hard_stops = a.hard_stops;
-    c.environment = a.environment;
-    c.physics_step_s = sc.physics_step_s;
-    for (int k = 0; k < kDof; ++k) {
-      c.q0(k) = a.q0[static_cast<std::size_t>(k)];
-      c.qd0(k) = a.qd0[static_cast<std::size_t>(k)];
-    }
-    return c;
-  }
-  static SensorSpec<kDof> sensor_spec(const ArmSpec& a) {
-    SensorSpec<kDof> s;
-    s.counts_per_rev = a.encoder_counts_per_rev;
-    for (int k = 0; k < kDof; ++k) {
-      s.noise_std(k) = a.noise_std[static_cast<std::size_t>(k)];
-    }
-    s.burst_factor = a.noise_burst_factor;
-    s.burst_from_s = a.noise_burst_from_s;
-    s.burst_to_s = a.noise_burst_to_s;
-    return s;
-  }
-  static DisturbanceSpec<kDof> disturbance_spec(const ArmSpec& a) {
-    DisturbanceSpec<kDof> d;
-    d.kind = a.disturbance;
-    for (int k = 0; k < kDof; ++k) {
-      const auto uk = static_cast<std::size_t>(k);
-      d.amplitude(k) = uk < a.disturbance_amplitude.size() ? a.disturbance_amplitude[uk] : 0.0;
-      d.phase(k) = uk < a.disturbance_phase.size() ? a.disturbance_phase[uk] : 0.0;
-    }
-    d.frequency_hz = a.disturbance_frequency_hz;
-    d.bandwidth_hz = a.disturbance_bandwidth_hz;
-    d.from_s = a.disturbance_from_s;
-    d.to_s = a.disturbance_to_s;
-    return d;
-  }
   static Vec3 pad(const JointVector& v) {
     Vec3 out = Vec3::Zero();
     out.head<kDof>() = v;

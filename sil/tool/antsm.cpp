@@ -13,6 +13,7 @@
 #include "sil/tool/batch.hpp"
 #include "sil/tool/bus_load_report.hpp"
 #include "sil/tool/progress.hpp"
+#include "sil/tool/run_scenario.hpp"
 #include "sil/tool/sweep.hpp"
 
 #include <CLI/CLI.hpp>
@@ -74,11 +75,16 @@ int cmd_list() {
 
 int cmd_check(const std::string& scenario, const std::vector<std::string>& sets) {
   const Scenario sc = antsm::sil::load_scenario(resolve_scenario(scenario), sets);
-  const antsm::sil::Graph g(sc.network.adjacency, sc.network.leader_weights);
   std::cout << sc.file << ": ok\n  " << sc.name << ": " << sc.arms.size() << " arm(s), "
             << sc.duration_s << " s at " << 1.0 / sc.control_period_s << " Hz control, "
-            << 1.0 / sc.physics_step_s
-            << " Hz physics\n  graph: leader globally reachable, followers "
+            << 1.0 / sc.physics_step_s << " Hz physics\n";
+  if (sc.teleop) {
+    std::cout << "  teleoperation (" << antsm::sil::name_of(sc.teleop->scheme) << "): master "
+              << sc.teleop->master << ", slave " << sc.teleop->slave << "\n";
+    return 0;
+  }
+  const antsm::sil::Graph g(sc.network.adjacency, sc.network.leader_weights);
+  std::cout << "  graph: leader globally reachable, followers "
             << (g.report().followers_strongly_connected
                     ? "strongly"
                     : (g.report().followers_weakly_connected ? "weakly" : "not"))
@@ -165,23 +171,25 @@ int cmd_run(const std::string& scenario, const std::vector<std::string>& sets, f
       return [c](const antsm::hal::Frame& f) { c->write(f); };
     };
   }
-  antsm::sil::Simulation sim(sc, taps);
+  antsm::sil::RunResult r;
   {
     antsm::sil::Progress bar("run " + sc.name);
-    sim.run([&](double f) {
-      std::ostringstream d;
-      d << std::fixed << std::setprecision(1) << f * sc.duration_s << "/" << sc.duration_s << " s";
-      bar.update(f, d.str());
-    });
+    r = antsm::sil::run_scenario(
+        sc, out, plots && sc.plots,
+        [&](double f) {
+          std::ostringstream d;
+          d << std::fixed << std::setprecision(1) << f * sc.duration_s << "/" << sc.duration_s
+            << " s";
+          bar.update(f, d.str());
+        },
+        taps);
   }
-  antsm::sil::write_run_outputs(sim, out, plots && sc.plots);
   for (auto& c : captures) {
     c->commit();
     std::cout << "  capture: " << c->path().string() << " (" << c->frames()
               << " CAN frames, LINKTYPE_CAN_SOCKETCAN; the nodes' clock: boot-up at 0, "
                  "scenario t = 0 after the enable sequence)\n";
   }
-  const auto& r = sim.result();
   std::cout << sc.name << ": " << std::fixed << std::setprecision(2) << r.simulated_s
             << " s simulated in " << r.wall_s << " s (" << std::setprecision(0)
             << r.simulated_s / r.wall_s << "x real time)\n";

@@ -4,6 +4,7 @@
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/simulation.hpp"
 #include "sil/tool/progress.hpp"
+#include "sil/tool/run_scenario.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -24,10 +25,8 @@ std::vector<BatchOutcome> run_batch(const std::string& scenario, const std::vect
       BatchOutcome& out = outcomes[k];
       try {
         const Scenario sc = load_scenario(scenario, jobs[k].sets);
-        Simulation sim(sc);
-        sim.run();
-        write_run_outputs(sim, jobs[k].out, plots && sc.plots);
-        out.metrics = summary_values(sc, sim.result());
+        const RunResult r = run_scenario(sc, jobs[k].out, plots && sc.plots);
+        out.metrics = summary_values(sc, r);
         out.ok = true;
       } catch (const std::exception& e) {
         out.error = e.what();

@@ -14,6 +14,7 @@ add_executable(antsm_component_tests
   test_plant.cpp
   test_scenario.cpp
   test_simulation.cpp
+  test_teleop_simulation.cpp
 )
 target_compile_definitions(antsm_component_tests PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(antsm_component_tests PRIVATE antsm_sil antsm::hal_loopback antsm::hal_udp antsm_test_support antsm_warnings

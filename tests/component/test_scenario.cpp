@@ -208,5 +208,64 @@ TEST(BundledScenarios, AllValidate) {
   EXPECT_GT(n, 0);
 }
 
+// A minimal chapter-6 run: master and slave Omnis and the [teleop] table.
+const char* const kTeleop = R"toml(
+[scenario]
+name = "teleop"
+duration_s = 1.0
+wiring = "direct"
+
+[network]
+delay = { kind = "constant", mean_s = 0.05 }
+
+[teleop]
+scheme = "antsm"
+master = "M"
+slave = "S"
+kappa = 8.0
+
+[[arm]]
+name = "M"
+model = "omni"
+q0 = [0.0, 0.5, -1.0]
+human_force = ["0.01", "0", "0"]
+
+[[arm]]
+name = "S"
+model = "omni"
+q0 = [0.1, 0.5, -1.0]
+environment = { constant = [0.02, 0.0, 0.0] }
+)toml";
+
+TEST_F(ScenarioFile, TeleopTablesAreCheckedAgainstTheArms) {
+  const Scenario s = load_scenario(write(kTeleop));
+  ASSERT_TRUE(s.teleop.has_value());
+  EXPECT_EQ(s.teleop->master, "M");
+  EXPECT_EQ(s.teleop->scheme, TeleopScheme::kAntsm);
+  EXPECT_NE(error(kTeleop, {"teleop.slave=\"M\""}).find("must name the two different [[arm]]"),
+            std::string::npos);
+  EXPECT_NE(error(kTeleop, {"teleop.master=\"X\""}).find("teleop.master = \"X\""),
+            std::string::npos);
+  EXPECT_NE(error(kTeleop, {"scenario.wiring=\"nodes\""}).find("expected \"direct\""),
+            std::string::npos);
+  EXPECT_NE(error(kTeleop, {"teleop.scheme=\"p_like\""}).find("needs its gains kp and kd"),
+            std::string::npos);
+  EXPECT_NE(error(kTeleop, {"teleop.scheme=\"wave\""}).find("expected one of antsm, ntsm, p_like"),
+            std::string::npos);
+  EXPECT_NE(error(replace(kTeleop, "human_force = [\"0.01\", \"0\", \"0\"]\n", ""))
+                .find("has no human_force"),
+            std::string::npos);
+  EXPECT_NE(error(kTeleop, {"arm.1.human_force=[\"0\", \"0\", \"0\"]"}).find("expected none"),
+            std::string::npos);
+  EXPECT_NE(error(kTeleop, {"network.adjacency=[[0]]"}).find("expected neither"),
+            std::string::npos);
+  EXPECT_NE(
+      error(kTeleop + std::string("\n[leader]\nkind = \"task\"\n")).find("is given with [teleop]"),
+      std::string::npos);
+  EXPECT_NE(error(kTeleop, {"teleop.impedance={balance_initial_force=true, bias=[1,1,1]}"})
+                .find("expected one of them"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace antsm::sil
