@@ -22,6 +22,9 @@ option(ANTSM_BENCHMARKS "Build the Google Benchmark programs" ON)
 # only: at -O3 they were half of the optimised build's compile time and add no check the
 # -O1 ASan+UBSan run lacks. The link-level no-heap check of the optimised library stays.
 option(ANTSM_UNIT_TESTS "Build the GoogleTest unit tests of the firmware" ON)
+# The vcan node processes and the live-SocketCAN tests (tests/vcan). `make test` runs the vcan
+# suite from the optimised build only, so the sanitizer build leaves them out.
+option(ANTSM_VCAN_NODES "Build the vcan node processes and the live SocketCAN tests" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/toolchain/cmake")
 include(AntsmCompileOptions)

@@ -45,7 +45,7 @@ target_link_libraries(antsm PRIVATE antsm_sil CLI11::CLI11 antsm_warnings antsm_
 # The vcan node processes (tests/vcan): the arm controller and the joint boards of one
 # simulated Omni as separate processes over SocketCAN. Their own output folder, which the
 # vcan suite packs into its VM.
-if(TARGET antsm_hal_socketcan)
+if(TARGET antsm_hal_socketcan AND ANTSM_VCAN_NODES)
   add_library(antsm_vcan_support STATIC vcan/realtime.cpp)
   target_link_libraries(antsm_vcan_support PUBLIC antsm::hal_socketcan PRIVATE antsm_warnings
                         antsm_sanitizers)

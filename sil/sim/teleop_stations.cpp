@@ -133,10 +133,6 @@ Vec3 TeleopArm::true_position() const {
   return plant_.true_model().forward_kinematics(plant_.q()).p;
 }
 
-Vec3 TeleopArm::true_velocity() const {
-  return plant_.true_model().geometric_jacobian(plant_.q()).topRows<3>() * plant_.qd();
-}
-
 // ---- MasterStation
 
 MasterStation::MasterStation(const Scenario& sc, const ArmSpec& arm, std::uint64_t seed,

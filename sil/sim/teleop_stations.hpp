@@ -65,7 +65,6 @@ class TeleopArm {
 
   const TeleopNominal& nominal() const { return nominal_; }
   Vec3 true_position() const;
-  Vec3 true_velocity() const;
   Vec3 environment_force() const { return plant_.environment_force_now(); }
   Vec3 q() const { return plant_.q(); }
   const Vec3& applied_torque() const { return plant_.applied_torque(); }

@@ -17,6 +17,8 @@ add_executable(antsm_component_tests
   test_teleop_simulation.cpp
 )
 target_compile_definitions(antsm_component_tests PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_precompile_headers(antsm_component_tests PRIVATE <gtest/gtest.h> <Eigen/Core>
+                          <Eigen/Geometry>)
 target_link_libraries(antsm_component_tests PRIVATE antsm_sil antsm::hal_loopback antsm::hal_udp antsm_test_support antsm_warnings
                       antsm_sanitizers)
 gtest_discover_tests(antsm_component_tests PROPERTIES LABELS "component" DISCOVERY_TIMEOUT 60)

@@ -56,6 +56,9 @@ set(antsm_unit_sources
   test_smms_cooperative_ntsm.cpp
 )
 add_executable(antsm_unit_tests ${antsm_unit_sources})
+# Every unit test parses GoogleTest and Eigen; parsed once here (the sanitizer build's
+# largest part is these ~60 translation units).
+target_precompile_headers(antsm_unit_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>)
 target_link_libraries(antsm_unit_tests PRIVATE antsm::firmware antsm_test_support antsm_warnings
                       antsm_sanitizers)
 gtest_discover_tests(antsm_unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)

@@ -18,9 +18,11 @@ gtest_discover_tests(antsm_socketcan_unit_tests PROPERTIES LABELS "unit" DISCOVE
 #   tests/vcan/vm/run_in_vm.sh --script GUEST.sh \
 #     --bin build/<dir>/tests/vcan/antsm_vcan_socketcan_tests
 # ANTSM_VCAN_TX_QDISC=pfifo forces the transmit-queue test's fallback qdisc.
+if(ANTSM_VCAN_NODES)
 add_executable(antsm_vcan_socketcan_tests test_socketcan.cpp test_socketcan_tx_queue.cpp)
 target_link_libraries(antsm_vcan_socketcan_tests PRIVATE antsm::hal_socketcan antsm_test_support
                       antsm_warnings antsm_sanitizers)
 # Beside the node processes: the vcan suite packs this folder into its VM.
 set_target_properties(antsm_vcan_socketcan_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                       "${CMAKE_BINARY_DIR}/vcan-bin")
+endif()
