@@ -314,6 +314,23 @@ void write_estimation_section(std::ostream& m, const RunResult& r) {
 
 }  // namespace
 
+std::string thesis_reference_section(const Scenario& sc, const RunResult& r) {
+  if (sc.references.empty()) {
+    return "";
+  }
+  std::ostringstream m;
+  m << "## Against the thesis\n\n| quantity | thesis | ours | unit |\n| --- | --- | --- | --- |\n";
+  const auto values = summary_values(sc, r);
+  for (const auto& ref : sc.references) {
+    const auto it = values.find(ref.metric);
+    m << "| " << ref.label << " | " << sci(ref.value) << " | "
+      << (it != values.end() ? sci(it->second) : "missing: " + ref.metric) << " | " << ref.unit
+      << " |\n";
+  }
+  m << "\n";
+  return m.str();
+}
+
 std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_plots) {
   if (r.teleop) {
     return teleop_report_markdown(sc, r, with_plots);
@@ -337,18 +354,7 @@ std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_pl
   m << "Simulated " << fixed(r.simulated_s, 2) << " s in " << fixed(r.wall_s, 2) << " s wall ("
     << fixed(r.wall_s > 0 ? r.simulated_s / r.wall_s : 0.0, 0) << "x real time); control period "
     << sc.control_period_s * 1e3 << " ms, physics step " << sc.physics_step_s * 1e3 << " ms.\n\n";
-  if (!sc.references.empty()) {
-    m << "## Against the thesis\n\n| quantity | thesis | ours | unit |\n| --- | --- | --- | --- "
-         "|\n";
-    const auto values = summary_values(sc, r);
-    for (const auto& ref : sc.references) {
-      const auto it = values.find(ref.metric);
-      m << "| " << ref.label << " | " << sci(ref.value) << " | "
-        << (it != values.end() ? sci(it->second) : "missing: " + ref.metric) << " | " << ref.unit
-        << " |\n";
-    }
-    m << "\n";
-  }
+  m << thesis_reference_section(sc, r);
   m << "## Tracking error ||p_i - p_0|| over [" << sc.metrics_from_s << ", " << sc.metrics_to_s
     << "] s\n\n"
     << "| agent | mean (m) | median (m) | IQR (m) | outliers | max (m) | final (m) | max abs "

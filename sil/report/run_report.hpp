@@ -20,6 +20,9 @@ std::map<std::string, double> summary_values(const Scenario& sc, const RunResult
 
 std::string summary_json(const Scenario& sc, const RunResult& r);
 std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_plots);
+// The "Against the thesis" table of a report: the scenario's [[reference]] values beside
+// ours (empty without references).
+std::string thesis_reference_section(const Scenario& sc, const RunResult& r);
 
 // Writes all outputs into dir (created if needed). Plots only when plots is true.
 void write_run_outputs(const Scenario& sc, const RunResult& r, const CsvTable& timeseries,

@@ -186,18 +186,7 @@ std::string teleop_report_markdown(const Scenario& sc, const RunResult& r, bool 
     << " s wall; control period " << sc.control_period_s * 1e3 << " ms, physics step "
     << sc.physics_step_s * 1e3 << " ms.\n\n";
   write_setup(m, sc, t);
-  if (!sc.references.empty()) {
-    m << "## Against the thesis\n\n| quantity | thesis | ours | unit |\n| --- | --- | --- | --- "
-         "|\n";
-    const auto values = summary_values(sc, r);
-    for (const auto& ref : sc.references) {
-      const auto it = values.find(ref.metric);
-      m << "| " << ref.label << " | " << sci(ref.value) << " | "
-        << (it != values.end() ? sci(it->second) : "missing: " + ref.metric) << " | " << ref.unit
-        << " |\n";
-    }
-    m << "\n";
-  }
+  m << thesis_reference_section(sc, r);
   write_results(m, sc, r, t);
   m << "\n## Network\n\n| link | sent | loss rate | delay min / mean / max (ms) | max equivalent "
        "delay (ms) | out of order |\n| --- | --- | --- | --- | --- | --- |\n";
