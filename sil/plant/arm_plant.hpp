@@ -2,8 +2,9 @@
 //   M(q) qdd + C(q, qd) qd + G(q) + tau_f + tau_stick + tau_d = tau + tau_ext + tau_stop,
 // with the true model = nominal scaled by the configured uncertainty (model_uncertainty.hpp),
 // friction (3.27), LuGre stick-slip (stiction.hpp), a held disturbance tau_d, external
-// task-space forces tau_ext = J_p^T (f_human - f_environment) with the environment (6.3)
-// evaluated inside the integrator, joint limits as stiff one-sided spring-dampers, and the
+// task-space forces and torques tau_ext = J_p^T (f_human - f_environment) + J_o^T t_ext with the
+// environment (6.3) evaluated inside the integrator, an optional payload (a point mass held
+// at the end effector, set_payload), joint limits as stiff one-sided spring-dampers, and the
 // commanded torque clipped to the device limits. Fixed-step RK4 over [q; qd] under a
 // zero-order-held command; the step is a scenario parameter. The LuGre bristle states z are
 // held through each RK4 step and then advanced by their exact exponential relaxation at the
@@ -11,6 +12,7 @@
 // sliding speeds, the mechanical part is not.
 #pragma once
 
+#include "firmware/math/ldlt.hpp"
 #include "firmware/math/rk4.hpp"
 #include "firmware/model/arm_model.hpp"
 #include "firmware/model/friction.hpp"
@@ -77,6 +79,28 @@ class ArmPlant {
   // to the end effector from outside (the human force on a master).
   void set_disturbance(const JointVector& tau_d) { disturbance_ = tau_d; }
   void set_external_force(const Vec3& f) { external_force_ = f; }
+  // A task-space torque on the end effector from outside (a grasped object's load), acting
+  // through the rotational rows of the geometric Jacobian, base axes.
+  void set_external_torque(const Vec3& t) { external_torque_ = t; }
+  // A point mass rigidly held at the end effector (a grasped object's share, kg) under the
+  // gravity acceleration g (base axes, m/s^2): it adds m J_p^T J_p to M(q), m J_p^T J_p_dot qd
+  // to the Coriolis term and -m J_p^T g to G(q), inside the integrator (an explicit, lagged
+  // payload force would be unstable once the payload outweighs the arm's effective mass).
+  void set_payload(double mass_kg, const Vec3& gravity_mps2) {
+    payload_kg_ = std::isfinite(mass_kg) && mass_kg > 0.0 ? mass_kg : 0.0;
+    payload_gravity_ = gravity_mps2;
+  }
+  // The force the payload exerts on the end effector at the state (q, qd, qdd), base axes:
+  // m (g - p_ddot), what a wrist sensor between them reads.
+  Vec3 payload_force(const JointVector& qdd) const {
+    const JointVector qv = q();
+    const Mat<double, 6, kDof> j = truth_.geometric_jacobian(qv);
+    const Mat<double, 6, kDof> jd = truth_.geometric_jacobian_derivative(qv, qd());
+    const Vec3 a = j.template topRows<3>() * qdd + jd.template topRows<3>() * qd();
+    return payload_kg_ * (payload_gravity_ - a);
+  }
+  // The joint accelerations at the current state under the held inputs.
+  JointVector acceleration() const { return rate(x_).template tail<kDof>(); }
 
   // Advances by duration_s (a whole number of physics steps) with the commanded torque held.
   // Returns false if the state became non-finite; the plant then stops where it was.
@@ -164,6 +188,19 @@ class ArmPlant {
     return tau;
   }
 
+  JointVector with_payload(const JointVector& q, const JointVector& qd,
+                           const JointVector& tau) const {
+    const model::DynamicsTerms<kDof> d = truth_.dynamics(q, qd);
+    const Mat<double, 3, kDof> jp = truth_.geometric_jacobian(q).template topRows<3>();
+    const Vec3 jd_qd = truth_.geometric_jacobian_derivative(q, qd).template topRows<3>() * qd;
+    const math::Ldlt<kDof> m(d.inertia + payload_kg_ * jp.transpose() * jp);
+    if (!m.ok()) {
+      return JointVector::Zero();
+    }
+    return m.solve(tau - d.coriolis_qd - d.gravity +
+                   payload_kg_ * jp.transpose() * (payload_gravity_ - jd_qd));
+  }
+
   State rate(const State& s) const {
     const JointVector q = s.template head<kDof>();
     const JointVector qd = s.template tail<kDof>();
@@ -174,13 +211,20 @@ class ArmPlant {
         tau(k) -= l.evaluate(z_(k), qd(k)).torque;
       }
     }
-    if (environment_.enabled || external_force_.squaredNorm() > 0.0) {
-      const Mat<double, 3, kDof> jp = truth_.geometric_jacobian(q).template topRows<3>();
+    if (environment_.enabled || external_force_.squaredNorm() > 0.0 ||
+        external_torque_.squaredNorm() > 0.0) {
+      const Mat<double, 6, kDof> j = truth_.geometric_jacobian(q);
+      const Mat<double, 3, kDof> jp = j.template topRows<3>();
       const Vec3 x = truth_.forward_kinematics(q).p;
-      tau += jp.transpose() * (external_force_ - environment_force(environment_, x, jp * qd));
+      tau += jp.transpose() * (external_force_ - environment_force(environment_, x, jp * qd)) +
+             j.template bottomRows<3>().transpose() * external_torque_;
     }
     JointVector qdd;
-    model::forward_dynamics(truth_, q, qd, tau, qdd);
+    if (payload_kg_ > 0.0) {
+      qdd = with_payload(q, qd, tau);
+    } else {
+      model::forward_dynamics(truth_, q, qd, tau, qdd);
+    }
     State d;
     d << qd, qdd;
     return d;
@@ -199,6 +243,9 @@ class ArmPlant {
   JointVector applied_ = JointVector::Zero();
   JointVector disturbance_ = JointVector::Zero();
   Vec3 external_force_ = Vec3::Zero();
+  Vec3 external_torque_ = Vec3::Zero();
+  double payload_kg_ = 0.0;
+  Vec3 payload_gravity_ = Vec3::Zero();
   double t_ = 0.0;
   bool diverged_ = false;
 };

@@ -5,9 +5,9 @@
 #include "firmware/model/two_link_planar.hpp"
 #include "sil/net/agent_wire.hpp"
 #include "sil/scenario/toml_reader.hpp"
+#include "sil/sim/period_loop.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -344,37 +344,16 @@ void Simulation::exchange_and_control(TimeNs now, bool send, bool rec) {
 }
 
 void Simulation::run(const std::function<void(double)>& progress) {
-  const auto period_ns = static_cast<TimeNs>(std::llround(sc_.control_period_s * 1e9));
-  const auto steps =
-      static_cast<std::uint64_t>(std::llround(sc_.duration_s / sc_.control_period_s));
-  const auto packet_every =
-      static_cast<std::uint64_t>(std::llround(sc_.network.packet_period_s / sc_.control_period_s));
-  const auto record_every = std::max<std::uint64_t>(
-      1, static_cast<std::uint64_t>(std::llround(sc_.record_period_s / sc_.control_period_s)));
-  const auto wall0 = std::chrono::steady_clock::now();
-  auto last_report = wall0;
-  for (std::uint64_t k = 0;; ++k) {
-    const TimeNs now = static_cast<TimeNs>(k) * period_ns;
-    exchange_and_control(now, k % packet_every == 0, k % record_every == 0);
-    if (k == steps) {
-      break;
-    }
-    for (std::size_t i = 0; i < agents_.size(); ++i) {
-      if (!agents_[i]->advance(to_seconds(now), sc_.control_period_s)) {
-        result_.agents[i].diverged = true;
-      }
-    }
-    if (progress && (k & 0xFFU) == 0) {
-      const auto wall = std::chrono::steady_clock::now();
-      if (wall - last_report > std::chrono::milliseconds(50)) {
-        last_report = wall;
-        progress(static_cast<double>(k) / static_cast<double>(steps));
-      }
-    }
-  }
-  result_.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  result_.control_steps = steps + 1;
-  result_.simulated_s = sc_.duration_s;
+  run_periods(
+      sc_, progress, result_,
+      [this](const PeriodTick& p) { exchange_and_control(p.now, p.send, p.record); },
+      [this](const PeriodTick& p) {
+        for (std::size_t i = 0; i < agents_.size(); ++i) {
+          if (!agents_[i]->advance(p.t_s, sc_.control_period_s)) {
+            result_.agents[i].diverged = true;
+          }
+        }
+      });
   finish();
   if (progress) {
     progress(1.0);

@@ -1,10 +1,10 @@
 #include "sil/sim/teleop_simulation.hpp"
 
 #include "sil/common/random.hpp"
+#include "sil/sim/period_loop.hpp"
 #include "sil/sim/teleop_stations.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 namespace antsm::sil {
@@ -41,6 +41,7 @@ struct TeleopSimulation::State {
   HoldLastReceiver<MasterPacket> at_slave;
   HoldLastReceiver<SlavePacket> at_master;
   std::vector<Expression> human;
+  std::vector<double> row;  // the time-series row being recorded
   Vec3 f_h = Vec3::Zero();
   TimeNs now = 0;
   // Metrics window accumulators.
@@ -99,6 +100,7 @@ TeleopSimulation::TeleopSimulation(Scenario scenario)
   cols.emplace_back("T2_age_ms");
   const auto rows = static_cast<std::size_t>(sc_.duration_s / sc_.record_period_s) + 2;
   table_ = CsvTable(cols, rows);
+  st_->row.reserve(cols.size());
   const auto window =
       static_cast<std::size_t>((sc_.metrics_to_s - sc_.metrics_from_s) / sc_.control_period_s) + 2;
   st_->error_components.reserve(3 * window);
@@ -176,8 +178,8 @@ void TeleopSimulation::accumulate() {
 
 void TeleopSimulation::record_row(double t) {
   State& st = *st_;
-  std::vector<double> row;
-  row.reserve(table_.column_count());
+  std::vector<double>& row = st.row;  // reserved once: recording allocates nothing
+  row.clear();
   const auto put3 = [&](const Vec3& v) { row.insert(row.end(), {v(0), v(1), v(2)}); };
   row.push_back(t);
   const Vec3 xm = st.master.arm().true_position();
@@ -203,42 +205,20 @@ void TeleopSimulation::record_row(double t) {
 
 void TeleopSimulation::run(const std::function<void(double)>& progress) {
   State& st = *st_;
-  const auto period_ns = static_cast<TimeNs>(std::llround(sc_.control_period_s * 1e9));
-  const auto steps =
-      static_cast<std::uint64_t>(std::llround(sc_.duration_s / sc_.control_period_s));
-  const auto packet_every =
-      static_cast<std::uint64_t>(std::llround(sc_.network.packet_period_s / sc_.control_period_s));
-  const auto record_every = std::max<std::uint64_t>(
-      1, static_cast<std::uint64_t>(std::llround(sc_.record_period_s / sc_.control_period_s)));
-  const auto wall0 = std::chrono::steady_clock::now();
-  auto last_report = wall0;
-  for (std::uint64_t k = 0;; ++k) {
-    const TimeNs now = static_cast<TimeNs>(k) * period_ns;
-    const double t = to_seconds(now);
-    period(now, k % packet_every == 0, k % record_every == 0,
-           t >= sc_.metrics_from_s - 1e-12 && t <= sc_.metrics_to_s + 1e-12);
-    if (k == steps) {
-      break;
-    }
-    const double dt = sc_.control_period_s;
-    result_.agents[0].diverged =
-        !st.master.arm().advance(t, dt, st.master.last().tau, st.f_h) || result_.agents[0].diverged;
-    result_.agents[1].diverged =
-        !st.slave.arm().advance(t, dt, st.slave.last().tau, Vec3::Zero()) ||
-        result_.agents[1].diverged;
-    st.max_tau_master = st.max_tau_master.cwiseMax(st.master.arm().applied_torque().cwiseAbs());
-    st.max_tau_slave = st.max_tau_slave.cwiseMax(st.slave.arm().applied_torque().cwiseAbs());
-    if (progress && (k & 0xFFU) == 0) {
-      const auto wall = std::chrono::steady_clock::now();
-      if (wall - last_report > std::chrono::milliseconds(50)) {
-        last_report = wall;
-        progress(static_cast<double>(k) / static_cast<double>(steps));
-      }
-    }
-  }
-  result_.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  result_.control_steps = steps + 1;
-  result_.simulated_s = sc_.duration_s;
+  const double dt = sc_.control_period_s;
+  run_periods(
+      sc_, progress, result_,
+      [this](const PeriodTick& p) { period(p.now, p.send, p.record, p.in_window); },
+      [&](const PeriodTick& p) {
+        result_.agents[0].diverged =
+            !st.master.arm().advance(p.t_s, dt, st.master.last().tau, st.f_h) ||
+            result_.agents[0].diverged;
+        result_.agents[1].diverged =
+            !st.slave.arm().advance(p.t_s, dt, st.slave.last().tau, Vec3::Zero()) ||
+            result_.agents[1].diverged;
+        st.max_tau_master = st.max_tau_master.cwiseMax(st.master.arm().applied_torque().cwiseAbs());
+        st.max_tau_slave = st.max_tau_slave.cwiseMax(st.slave.arm().applied_torque().cwiseAbs());
+      });
   finish();
   if (progress) {
     progress(1.0);
