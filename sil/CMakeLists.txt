@@ -15,16 +15,20 @@ add_library(antsm_sil STATIC
   report/metrics.cpp
   report/plotter.cpp
   report/run_report.cpp
+  report/smms_report.cpp
   report/teleop_report.cpp
   scenario/case_loader.cpp
   scenario/controller_loader.cpp
   scenario/drive_loader.cpp
   scenario/expression.cpp
   scenario/scenario_loader.cpp
+  scenario/smms_loader.cpp
   scenario/teleop_loader.cpp
   scenario/toml_reader.cpp
   sim/leader.cpp
   sim/simulation.cpp
+  sim/smms_simulation.cpp
+  sim/smms_stations.cpp
   sim/teleop_simulation.cpp
   sim/teleop_stations.cpp
   tool/batch.cpp

@@ -81,10 +81,10 @@ bool group_has_reference(const Scenario& base, const std::string& group,
   });
 }
 
-// A run-level metric (a key of the whole run such as "teleop.error.mean") has one column;
-// any other metric is per agent ("agents.<name>.<metric>").
+// A run-level metric (a key of the whole run such as "teleop.error.mean" or
+// "smms.squeeze_max") has one column; any other metric is per agent ("agents.<name>.<metric>").
 bool run_level(const std::string& metric) {
-  return metric.rfind("teleop.", 0) == 0;
+  return metric.rfind("teleop.", 0) == 0 || metric.rfind("smms.", 0) == 0;
 }
 
 void write_group_header(std::ostringstream& m, const Scenario& base, const std::string& group,

@@ -2,6 +2,7 @@
 
 #include "sil/report/atomic_file.hpp"
 #include "sil/report/plotter.hpp"
+#include "sil/report/smms_report.hpp"
 #include "sil/report/teleop_report.hpp"
 
 #include <toml++/toml.h>
@@ -51,7 +52,8 @@ toml::table box_table(const BoxStats& b) {
 
 namespace {
 
-// The per-link figures and, for a teleoperation run, the "teleop.*" keys.
+// The per-link figures and, for a teleoperation or cooperation run, the "teleop.*" or
+// "smms.*" keys.
 void add_run_level_values(std::map<std::string, double>& v, const RunResult& r) {
   for (const auto& l : r.links) {
     const std::string p = "links." + l.from + "_to_" + l.to + ".";
@@ -62,6 +64,9 @@ void add_run_level_values(std::map<std::string, double>& v, const RunResult& r) 
   }
   if (r.teleop) {
     add_teleop_values(v, *r.teleop);
+  }
+  if (r.smms) {
+    add_smms_values(v, *r.smms);
   }
 }
 
@@ -176,6 +181,15 @@ toml::table agent_table(const AgentResult& a) {
   return t;
 }
 
+// A run-level section of summary.json: head plus the values with their prefix dropped.
+toml::table prefixed_table(toml::table head, const std::map<std::string, double>& values,
+                           const std::string& prefix) {
+  for (const auto& [k, value] : values) {
+    head.insert(k.substr(prefix.size()), value);
+  }
+  return head;
+}
+
 }  // namespace
 
 std::string summary_json(const Scenario& sc, const RunResult& r) {
@@ -201,12 +215,17 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
   if (r.teleop) {  // the fixed master-slave pair: no graph; the chapter-6 figures instead
     std::map<std::string, double> t;
     add_teleop_values(t, *r.teleop);
-    toml::table tt{
-        {"scheme", r.teleop->scheme}, {"master", r.teleop->master}, {"slave", r.teleop->slave}};
-    for (const auto& [k, value] : t) {
-      tt.insert(k.substr(std::string("teleop.").size()), value);
-    }
-    root.insert("teleop", tt);
+    root.insert("teleop", prefixed_table(toml::table{{"scheme", r.teleop->scheme},
+                                                     {"master", r.teleop->master},
+                                                     {"slave", r.teleop->slave}},
+                                         t, "teleop."));
+  } else if (r.smms) {  // one master, two slaves holding an object: the chapter-7 figures
+    std::map<std::string, double> s;
+    add_smms_values(s, *r.smms);
+    root.insert("smms", prefixed_table(toml::table{{"master", r.smms->master},
+                                                   {"leader", r.smms->leader},
+                                                   {"follower", r.smms->follower}},
+                                       s, "smms."));
   } else {
     root.insert("graph",
                 toml::table{{"leader_globally_reachable", r.graph.leader_globally_reachable},
@@ -334,6 +353,9 @@ std::string thesis_reference_section(const Scenario& sc, const RunResult& r) {
 std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_plots) {
   if (r.teleop) {
     return teleop_report_markdown(sc, r, with_plots);
+  }
+  if (r.smms) {
+    return smms_report_markdown(sc, r, with_plots);
   }
   std::ostringstream m;
   m << "# " << sc.name << "\n\n";
@@ -492,6 +514,8 @@ void write_run_outputs(const Scenario& sc, const RunResult& r, const CsvTable& t
   write_file_atomically(dir / "summary.json", summary_json(sc, r));
   if (plots && r.teleop) {
     write_teleop_plots(sc, dir);
+  } else if (plots && r.smms) {
+    write_smms_plots(sc, dir);
   } else if (plots) {
     write_plots(sc, timeseries.columns(), dir);
   }

@@ -7,6 +7,7 @@
 #include "sil/scenario/scenario.hpp"
 #include "sil/scenario/toml_reader.hpp"
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,15 @@ control::Switching read_switching(TableReader& r);
 // [teleop] (chapter 6) and its checks against the arms (empty string: consistent).
 TeleopSpec read_teleop(TableReader r);
 std::string check_teleop(const Scenario& s);
+// [smms] (chapter 7) and its checks against the arms (empty string: consistent).
+SmmsSpec read_smms(TableReader r, const std::map<std::string, double>& constants);
+std::string check_smms(const Scenario& s);
+// [teleop] or [smms] (a run with an operator, chapters 6-7): reads it and rejects [leader] and
+// [controller]; false (nothing read) for a consensus run.
+bool read_operator_run(TableReader& root, Scenario& s,
+                       const std::map<std::string, double>& constants);
+// A delay table (the keys of [network.delay]); `where` names it in errors.
+DelaySpec read_delay_table(TableReader d, const std::string& file, const std::string& where);
 std::vector<ThesisReference> read_references(std::vector<TableReader> tables);
 std::vector<CaseSpec> read_cases(std::vector<TableReader> tables);
 std::vector<CaseSpec> expand_case_grid(TableReader g);

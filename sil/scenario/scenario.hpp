@@ -201,6 +201,60 @@ struct TeleopSpec {
   bool gravity_compensation = true;  // P-like
 };
 
+// Chapter 7: one master arm moved by the operator through the joint-space impedance (7.3) and
+// two cooperating slaves, a leader and a follower, holding one object. The master's motion,
+// delayed by T_m0, is the object's desired motion (Remark 7.2); the leader allocates the object
+// wrench (7.15) by Lemma 7.1 and forwards the follower's target and wrench over T_i0; the
+// leader's measured wrench is estimated (7.4)-(7.6) and predicted on the master (7.7) over
+// T_0m. [network.delay] gives the teleoperation channels T_m0, T_0m; cooperation_delay the
+// slave-side channels T_i0, T_ij. Vectors are world-frame unless stated.
+struct SmmsSpec {
+  std::string master;  // [[arm]] names
+  std::string leader;
+  std::string follower;
+  std::vector<Expression> desired_joints;   // q_d(t) of (7.3), rad, three expressions
+  Vec3 rate_gain = Vec3(15.0, 15.0, 21.0);  // M_r of (7.3), diagonal, 1/s
+  Vec3 admittance = Vec3::Ones();           // C_r of (7.3), diagonal
+  // The sliding-mode laws (7.11), (7.30), (7.35): the same gains for all agents (§7.3).
+  int alpha_h = 3;  // alpha = (2h+1)/(2h-1)
+  double beta = 1.0;
+  control::SwitchingGain kappa{};
+  control::Switching switching{};
+  double theta0 = 0.0;
+  double theta_max = 1e300;
+  double delay_rate_bound = 1.0;      // D of the compensatory bounds
+  double teleop_delay_s = 0.3;        // nominal T_m0 (the leader's self-delay T1)
+  double cooperation_delay_s = 0.03;  // nominal T_i0 = T_ij (the follower's T2)
+  DelaySpec cooperation_delay{};      // the slave-side channels
+  // The master's published twist rate: the filtered derivative of its twist (time constant s).
+  double acceleration_filter_s = 0.02;
+  // The object (7.13)-(7.14).
+  double object_mass_kg = 0.45;
+  Vec3 object_inertia = Vec3::Constant(0.5);  // diagonal of I_O, object frame, kg m^2
+  double gravity = 9.81;                      // m/s^2, along -z of the world
+  bool object_torque = false;  // false: "no torque produced from the object dynamics" (§7.3)
+  // The grasp: r_i from the object's centre of mass to grasp point i, m, in world axes for the
+  // object at the placement pose (below); the object frame's are R(xi_p)^T r_i.
+  Vec3 leader_offset = Vec3(0.0, -0.01, 0.0);
+  Vec3 follower_offset = Vec3(0.0, 0.01, 0.0);
+  // Lemma 7.1: distribution and torque compensation coefficients [leader, follower].
+  std::vector<double> zeta{0.5, 0.5};
+  std::vector<double> lambda{0.5, 0.5};
+  // The point-contact-with-friction model of (7.37).
+  double contact_force_stiffness = 150.0;  // K_stiff^f, N/m
+  double contact_torque_stiffness = 10.0;  // K_stiff^t, N m/rad
+  // The leader's wrench estimator (7.5)-(7.6).
+  double h0 = 10.0;
+  double forgetting_rate = 0.0;
+  // The slaves' drives: |tau_k| <= this (N m); 0 keeps Table 3.4 (see the scenario header).
+  double slave_torque_limit_nm = 0.0;
+  // The placement pose: the master's joint angles (rad) at which each slave, with the same
+  // angles, has its end effector exactly at its grasp point of the object at the master's pose;
+  // slave i's base sits at r_i (world axes) from the master's, upright (the Omni's gravity
+  // model) and unrotated.
+  Vec3 placement_joints = Vec3(-0.3, 0.3, -0.8);
+};
+
 struct ThesisReference {
   std::string label;   // what the value is, e.g. "mean tracking error, T = 0.05 s"
   std::string metric;  // summary key it compares with, e.g. "agents.F1.error.mean"
@@ -253,6 +307,7 @@ struct Scenario {
   NetworkSpec network;
   ControllerSpec controller;
   std::optional<TeleopSpec> teleop;  // chapter 6: [teleop] instead of [leader] and [controller]
+  std::optional<SmmsSpec> smms;      // chapter 7: [smms] instead of [leader] and [controller]
   std::vector<ThesisReference> references;
   std::vector<CaseSpec> cases;
   ReportSpec report;

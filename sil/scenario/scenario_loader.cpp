@@ -33,7 +33,6 @@ using detail::kAnyReal;
 using detail::read_cases;
 using detail::read_controller;
 using detail::read_references;
-using detail::read_teleop;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr Range kProbability{0.0, 1.0};
@@ -298,7 +297,7 @@ ArmSpec read_arm(TableReader r, std::size_t index, const std::map<std::string, d
   return a;
 }
 
-DelaySpec read_delay(TableReader d, const std::string& file) {
+DelaySpec read_delay(TableReader d, const std::string& file, const std::string& where) {
   DelaySpec delay;
   const std::string k = d.choice("kind", {"constant", "uniform", "normal", "trace"});
   delay.kind = k == "constant"  ? DelayKind::kConstant
@@ -323,7 +322,7 @@ DelaySpec read_delay(TableReader d, const std::string& file) {
     delay.bound_s = d.number("bound_s", Range{0.0, 10.0, "s"});
   }
   try {
-    delay.validate("network.delay");
+    delay.validate(where);
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(file + ": " + e.what());
   }
@@ -363,7 +362,7 @@ NetworkSpec read_network(TableReader r, const std::string& file, bool teleop) {
   }
   net.packet_period_s = r.number_or("packet_period_s", 1e-3, Range{1e-5, 1.0, "s"});
   if (auto d = r.optional_table("delay")) {
-    net.delay = read_delay(*d, file);
+    net.delay = read_delay(*d, file, "network.delay");
   }
   if (auto l = r.optional_table("loss")) {
     net.loss = read_loss(*l, file);
@@ -429,8 +428,8 @@ void check_timing(const Scenario& s, const Fail& fail) {
 void cross_check(Scenario& s) {
   const auto fail = [&](const std::string& what) { throw ScenarioError(s.file + ": " + what); };
   check_timing(s, fail);
-  if (s.teleop) {
-    const std::string e = detail::check_teleop(s);
+  if (s.teleop || s.smms) {
+    const std::string e = s.teleop ? detail::check_teleop(s) : detail::check_smms(s);
     if (!e.empty()) {
       fail(e);
     }
@@ -548,6 +547,14 @@ void read_cases_and_report(TableReader& root, Scenario& s) {
 
 }  // namespace
 
+namespace detail {
+
+DelaySpec read_delay_table(TableReader d, const std::string& file, const std::string& where) {
+  return read_delay(std::move(d), file, where);
+}
+
+}  // namespace detail
+
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   toml::table doc = load_toml(path);
   for (const auto& o : overrides) {
@@ -564,19 +571,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   }
   read_run(root.table("scenario"), s);
   read_output(root.optional_table("output"), s);
-  const bool teleop = root.has("teleop");
-  if (teleop) {  // chapter 6: the master, moved by the operator, is the slave's reference
-    for (const char* key : {"leader", "controller"}) {
-      if (root.has(key)) {
-        root.fail(key,
-                  "is given with [teleop]; expected only one of them (a teleoperation run "
-                  "has no virtual leader, and its laws are set in [teleop])");
-      }
-    }
-    root.known({"leader", "controller"});
-    s.teleop = read_teleop(root.table("teleop"));
-  } else {
-    root.known({"teleop"});
+  const bool teleop = detail::read_operator_run(root, s, constants);
+  if (!teleop) {
     s.leader = read_leader(root.table("leader"), constants);
   }
   auto arms = root.tables("arm");

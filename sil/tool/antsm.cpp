@@ -83,6 +83,11 @@ int cmd_check(const std::string& scenario, const std::vector<std::string>& sets)
               << sc.teleop->master << ", slave " << sc.teleop->slave << "\n";
     return 0;
   }
+  if (sc.smms) {
+    std::cout << "  single master, cooperating slaves: master " << sc.smms->master << ", leader "
+              << sc.smms->leader << ", follower " << sc.smms->follower << "\n";
+    return 0;
+  }
   const antsm::sil::Graph g(sc.network.adjacency, sc.network.leader_weights);
   std::cout << "  graph: leader globally reachable, followers "
             << (g.report().followers_strongly_connected

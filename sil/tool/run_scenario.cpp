@@ -1,6 +1,7 @@
 #include "sil/tool/run_scenario.hpp"
 
 #include "sil/report/run_report.hpp"
+#include "sil/sim/smms_simulation.hpp"
 #include "sil/sim/teleop_simulation.hpp"
 
 namespace antsm::sil {
@@ -9,6 +10,12 @@ RunResult run_scenario(const Scenario& sc, const std::filesystem::path& out, boo
                        const std::function<void(double)>& progress, const BusTapFactory& taps) {
   if (sc.teleop) {
     TeleopSimulation sim(sc);
+    sim.run(progress);
+    write_run_outputs(sim.scenario(), sim.result(), sim.timeseries(), out, plots);
+    return sim.result();
+  }
+  if (sc.smms) {
+    SmmsSimulation sim(sc);
     sim.run(progress);
     write_run_outputs(sim.scenario(), sim.result(), sim.timeseries(), out, plots);
     return sim.result();

@@ -15,6 +15,8 @@ add_executable(antsm_component_tests
   test_scenario.cpp
   test_simulation.cpp
   test_teleop_simulation.cpp
+  test_smms_simulation.cpp
+  test_smms_report.cpp
 )
 target_compile_definitions(antsm_component_tests PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_precompile_headers(antsm_component_tests PRIVATE <gtest/gtest.h> <Eigen/Core>

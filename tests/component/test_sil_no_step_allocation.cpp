@@ -3,6 +3,8 @@
 // make none (what remains is the set-up of the results at the end of the run).
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/simulation.hpp"
+#include "sil/sim/smms_simulation.hpp"
+#include "sil/sim/teleop_simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -44,11 +46,12 @@ void operator delete[](void* p, std::size_t) noexcept {
 namespace antsm::sil {
 namespace {
 
+template <typename Sim = Simulation>
 long allocations_of_a_run(const std::string& scenario, double seconds) {
   const std::string file =
       (std::filesystem::path(ANTSM_SOURCE_DIR) / "sil" / "scenarios" / (scenario + ".toml"))
           .string();
-  Simulation sim(load_scenario(
+  Sim sim(load_scenario(
       file, {"scenario.duration_s=" + std::to_string(seconds), "output.metrics_from_s=0.5"}));
   const long before = g_allocations.load();
   sim.run();
@@ -63,6 +66,15 @@ TEST(SilSteps, AllocateNothingPerControlPeriod) {
     const long long_run = allocations_of_a_run(s, 3.0);
     EXPECT_EQ(short_run, long_run) << s << ": allocations grow with the number of periods";
   }
+}
+
+TEST(SilSteps, TeleoperationAndCooperationRunsAllocateNothingPerControlPeriod) {
+  // Chapter 6 (master and slave over 0.3 s channels) and chapter 7 (master, leader and
+  // follower with the object, the allocation and the estimator).
+  EXPECT_EQ(allocations_of_a_run<TeleopSimulation>("ch6-bilateral", 1.0),
+            allocations_of_a_run<TeleopSimulation>("ch6-bilateral", 3.0));
+  EXPECT_EQ(allocations_of_a_run<SmmsSimulation>("ch7-smms", 1.0),
+            allocations_of_a_run<SmmsSimulation>("ch7-smms", 3.0));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@ add_executable(antsm_scenario_specs
   spec_ch4_selection.cpp
   spec_ch5.cpp
   spec_ch6.cpp
+  spec_ch7.cpp
   spec_node_wiring.cpp
 )
 target_compile_definitions(antsm_scenario_specs PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
