@@ -9,6 +9,7 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace antsm::sil::detail {
@@ -21,6 +22,22 @@ ControllerSpec read_controller(TableReader r);
 int read_alpha(TableReader& r);
 control::SwitchingGain read_gain(TableReader& r);
 control::Switching read_switching(TableReader& r);
+// The sliding-mode keys [teleop] and [smms] share: alpha, beta, kappa (with [.gain]), switching
+// (with delta), theta0 and theta_max.
+template <typename Spec>
+void read_sliding_gains(TableReader& r, Spec& s) {
+  s.alpha_h = read_alpha(r);
+  s.beta = r.number_or("beta", 1.0, Range{1e-6, 1e6});
+  s.kappa = read_gain(r);
+  s.switching = read_switching(r);
+  s.theta0 = r.number_or("theta0", 0.0, Range{0.0, 1e9});
+  s.theta_max = r.number_or("theta_max", 1e300, Range{0.0, 1e300});
+}
+// A three-vector key with its fallback.
+inline Vec3 read_vec3(TableReader& r, std::string_view key, const Vec3& fallback, Range range) {
+  const auto v = r.numbers_or(key, {fallback(0), fallback(1), fallback(2)}, 3, range);
+  return {v[0], v[1], v[2]};
+}
 // [teleop] (chapter 6) and its checks against the arms (empty string: consistent).
 TeleopSpec read_teleop(TableReader r);
 std::string check_teleop(const Scenario& s);

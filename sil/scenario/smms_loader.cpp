@@ -11,11 +11,6 @@ namespace antsm::sil::detail {
 
 namespace {
 
-Vec3 vec3(TableReader& r, std::string_view key, const Vec3& fallback, Range range) {
-  const auto v = r.numbers_or(key, {fallback(0), fallback(1), fallback(2)}, 3, range);
-  return {v[0], v[1], v[2]};
-}
-
 // Coefficients of Lemma 7.1 for [leader, follower]: each in [lo, 1], the two summing to 1.
 std::vector<double> coefficients(TableReader& r, std::string_view key, double lo) {
   auto c = r.numbers_or(key, {0.5, 0.5}, 2, Range{lo, 1.0});
@@ -32,16 +27,16 @@ void read_object_and_grasp(TableReader& r, SmmsSpec& s) {
   if (auto o = r.optional_table("object")) {
     s.object_mass_kg = o->number_or("mass_kg", s.object_mass_kg, Range{1e-6, 1e3, "kg"});
     s.object_inertia =
-        vec3(*o, "inertia", s.object_inertia, Range{0.0, 1e3, "kg m^2 (diagonal of I_O)"});
+        read_vec3(*o, "inertia", s.object_inertia, Range{0.0, 1e3, "kg m^2 (diagonal of I_O)"});
     s.gravity = o->number_or("gravity", s.gravity, Range{0.0, 100.0, "m/s^2"});
     s.object_torque = o->boolean_or("torque", false);
     o->finish();
   }
   if (auto g = r.optional_table("grasp")) {
-    s.leader_offset = vec3(*g, "leader_offset", s.leader_offset, Range{-1.0, 1.0, "m"});
-    s.follower_offset = vec3(*g, "follower_offset", s.follower_offset, Range{-1.0, 1.0, "m"});
+    s.leader_offset = read_vec3(*g, "leader_offset", s.leader_offset, Range{-1.0, 1.0, "m"});
+    s.follower_offset = read_vec3(*g, "follower_offset", s.follower_offset, Range{-1.0, 1.0, "m"});
     s.placement_joints =
-        vec3(*g, "placement_joints", s.placement_joints, Range{-10.0, 10.0, "rad"});
+        read_vec3(*g, "placement_joints", s.placement_joints, Range{-10.0, 10.0, "rad"});
     g->finish();
   }
   if (auto a = r.optional_table("allocation")) {
@@ -61,8 +56,8 @@ void read_object_and_grasp(TableReader& r, SmmsSpec& s) {
 void read_master_side(TableReader& r, SmmsSpec& s, const std::map<std::string, double>& constants) {
   s.desired_joints = r.expressions("desired_joints", 3, constants);
   if (auto m = r.optional_table("impedance")) {
-    s.rate_gain = vec3(*m, "rate_gain", s.rate_gain, Range{1e-6, 1e6, "1/s (M_r)"});
-    s.admittance = vec3(*m, "admittance", s.admittance, Range{0.0, 1e6, "rad/(N m s) (C_r)"});
+    s.rate_gain = read_vec3(*m, "rate_gain", s.rate_gain, Range{1e-6, 1e6, "1/s (M_r)"});
+    s.admittance = read_vec3(*m, "admittance", s.admittance, Range{0.0, 1e6, "rad/(N m s) (C_r)"});
     m->finish();
   }
   if (auto e = r.optional_table("estimator")) {
@@ -81,12 +76,7 @@ SmmsSpec read_smms(TableReader r, const std::map<std::string, double>& constants
   s.master = r.string("master");
   s.leader = r.string("leader");
   s.follower = r.string("follower");
-  s.alpha_h = read_alpha(r);
-  s.beta = r.number_or("beta", 1.0, Range{1e-6, 1e6});
-  s.kappa = read_gain(r);
-  s.switching = read_switching(r);
-  s.theta0 = r.number_or("theta0", 0.0, Range{0.0, 1e9});
-  s.theta_max = r.number_or("theta_max", 1e300, Range{0.0, 1e300});
+  read_sliding_gains(r, s);
   s.delay_rate_bound = r.number_or("delay_rate_bound", 1.0, Range{0.0, 100.0});
   s.teleop_delay_s = r.number_or("teleop_delay_s", s.teleop_delay_s, Range{0.0, 1.0, "s"});
   s.cooperation_delay_s =

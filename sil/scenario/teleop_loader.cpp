@@ -23,23 +23,18 @@ namespace detail {
 
 namespace {
 
-Vec3 vec3(TableReader& r, std::string_view key, const Vec3& fallback, Range range) {
-  const auto v = r.numbers_or(key, {fallback(0), fallback(1), fallback(2)}, 3, range);
-  return {v[0], v[1], v[2]};
-}
-
 void read_impedance(TableReader& r, TeleopSpec& t) {
   if (auto m = r.optional_table("impedance")) {
-    t.inertia = vec3(*m, "inertia", t.inertia, Range{1e-6, 1e6, "kg"});
-    t.damping = vec3(*m, "damping", t.damping, Range{0.0, 1e6, "N s/m"});
-    t.stiffness = vec3(*m, "stiffness", t.stiffness, Range{0.0, 1e6, "N/m"});
+    t.inertia = read_vec3(*m, "inertia", t.inertia, Range{1e-6, 1e6, "kg"});
+    t.damping = read_vec3(*m, "damping", t.damping, Range{0.0, 1e6, "N s/m"});
+    t.stiffness = read_vec3(*m, "stiffness", t.stiffness, Range{0.0, 1e6, "N/m"});
     t.balance_initial_force = m->boolean_or("balance_initial_force", false);
     if (t.balance_initial_force && m->has("bias")) {
       m->fail("bias",
               "is given with balance_initial_force = true, which sets g_r = k_sc1 f_h(0); "
               "expected one of them");
     }
-    t.bias = vec3(*m, "bias", t.bias, Range{-1e3, 1e3, "N"});
+    t.bias = read_vec3(*m, "bias", t.bias, Range{-1e3, 1e3, "N"});
     t.human_scale = m->number_or("human_scale", 1.0, Range{0.0, 1e3});
     t.environment_scale = m->number_or("environment_scale", 1.0, Range{0.0, 1e3});
     m->finish();
@@ -56,8 +51,8 @@ void read_estimator(TableReader& r, TeleopSpec& t) {
 
 void read_p_like(TableReader& r, TeleopSpec& t) {
   if (auto p = r.optional_table("p_like")) {
-    t.kp = vec3(*p, "kp", t.kp, Range{0.0, 1e3, "N m/rad"});
-    t.kd = vec3(*p, "kd", t.kd, Range{0.0, 1e3, "N m s/rad"});
+    t.kp = read_vec3(*p, "kp", t.kp, Range{0.0, 1e3, "N m/rad"});
+    t.kd = read_vec3(*p, "kd", t.kd, Range{0.0, 1e3, "N m s/rad"});
     t.gravity_compensation = p->boolean_or("gravity_compensation", true);
     p->finish();
   } else if (t.scheme == TeleopScheme::kPLike) {
@@ -75,12 +70,7 @@ TeleopSpec read_teleop(TableReader r) {
                                 : TeleopScheme::kPLike;
   t.master = r.string("master");
   t.slave = r.string("slave");
-  t.alpha_h = read_alpha(r);
-  t.beta = r.number_or("beta", 1.0, Range{1e-6, 1e6});
-  t.kappa = read_gain(r);
-  t.switching = read_switching(r);
-  t.theta0 = r.number_or("theta0", 0.0, Range{0.0, 1e9});
-  t.theta_max = r.number_or("theta_max", 1e300, Range{0.0, 1e300});
+  read_sliding_gains(r, t);
   const std::string fb =
       r.choice_or("feedback", "mixed_inexact", {"mixed_inexact", "without_self_delay"});
   t.slave_feedback = fb == "mixed_inexact" ? control::FeedbackType::kMixedInexact

@@ -195,8 +195,6 @@ void SmmsSimulation::build_columns() {
   st_->row.reserve(cols.size());
 }
 
-namespace {}  // namespace
-
 void SmmsSimulation::period(TimeNs now, bool send, bool record, bool in_window) {
   State& st = *st_;
   st.now = now;
