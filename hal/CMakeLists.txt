@@ -15,7 +15,7 @@ add_library(antsm::hal_loopback ALIAS antsm_hal_loopback)
 # socketcan: Linux SocketCAN (a CAN_RAW socket on vcan0 or a real controller). Host
 # compositions only; firmware never links or includes it. Linux only.
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
-  add_library(antsm_hal_socketcan STATIC socketcan/socketcan_port.cpp)
+  add_library(antsm_hal_socketcan STATIC socketcan/socketcan_open.cpp socketcan/socketcan_port.cpp)
   target_include_directories(antsm_hal_socketcan PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
                                                         "${CMAKE_CURRENT_SOURCE_DIR}/..")
   target_link_libraries(antsm_hal_socketcan PUBLIC antsm_hal_interfaces PRIVATE antsm_warnings

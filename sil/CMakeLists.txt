@@ -14,23 +14,33 @@ add_library(antsm_sil STATIC
   report/csv_table.cpp
   report/metrics.cpp
   report/plotter.cpp
+  report/report_format.cpp
   report/run_report.cpp
-  report/smms_report.cpp
-  report/teleop_report.cpp
+  scenario/arm_loader.cpp
   scenario/case_loader.cpp
   scenario/controller_loader.cpp
   scenario/drive_loader.cpp
   scenario/expression.cpp
+  scenario/scenario_checks.cpp
   scenario/scenario_loader.cpp
   scenario/smms_loader.cpp
   scenario/teleop_loader.cpp
+  scenario/toml_overrides.cpp
   scenario/toml_reader.cpp
   sim/leader.cpp
   sim/simulation.cpp
-  sim/smms_simulation.cpp
-  sim/smms_stations.cpp
-  sim/teleop_simulation.cpp
-  sim/teleop_stations.cpp
+  kinds/kind_table.cpp
+  kinds/consensus/consensus_columns.cpp
+  kinds/consensus/consensus_kind.cpp
+  kinds/consensus/consensus_run.cpp
+  kinds/smms/smms_kind.cpp
+  kinds/smms/smms_metrics.cpp
+  kinds/smms/smms_report.cpp
+  kinds/smms/smms_run.cpp
+  kinds/smms/smms_setup.cpp
+  kinds/teleop/teleop_kind.cpp
+  kinds/teleop/teleop_run.cpp
+  kinds/teleop/teleop_sites.cpp
   tool/batch.cpp
   tool/run_scenario.cpp
   tool/progress.cpp

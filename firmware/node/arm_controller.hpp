@@ -11,12 +11,11 @@
 // fault state in the statusword, lost heartbeat, an unexpected boot-up) or stale feedback
 // it commands zero torque and reports why (ArmFault); a fault is latched until reset().
 // A period whose control step starts after the next SYNC is due counts as a loop overrun.
-// The law is any object with step(const control::FollowerInput<N>&) returning .tau
-// (the NTSM and adaptive NTSM of firmware/control qualify).
+// The law is an arm role (arm_role.hpp): any of the thesis's roles in firmware/node/roles/.
 #pragma once
 
-#include "firmware/control/agent_state.hpp"
 #include "firmware/math/types.hpp"
+#include "firmware/node/arm_role.hpp"
 #include "firmware/protocol/cia402_power.hpp"
 #include "firmware/protocol/cob_id.hpp"
 #include "firmware/protocol/emcy.hpp"
@@ -33,11 +32,6 @@
 #include <numbers>
 
 namespace antsm::node {
-
-template <typename L, int N>
-concept ArmLaw = requires(L& law, const control::FollowerInput<N>& in) {
-  { law.step(in).tau } -> std::convertible_to<Vec<double, N>>;
-};
 
 template <int N>
 struct ArmControllerConfig {
@@ -58,7 +52,7 @@ enum class ArmFault : std::uint8_t {
   kHeartbeatLost,
   kJointRebooted,
   kStaleFeedback,     // a control step without every joint's feedback of this period
-  kNonFiniteCommand,  // the law returned a non-finite torque
+  kNonFiniteCommand,  // the role returned a non-finite torque
 };
 
 struct ArmControllerCounters {
@@ -195,11 +189,10 @@ class ArmController {
     return qd;
   }
 
-  // One control period: the law on the collected state (in.q and in.qd are filled here),
-  // then the command PDO. Returns the torques commanded (zero when faulted or not enabled).
-  template <typename Law>
-  requires ArmLaw<Law, N> Vec<double, N> control_step(Law& law, control::FollowerInput<N> in,
-                                                      TimeNs now) {
+  // One control period: the role on the collected joint state, then the command PDO.
+  // Returns the torques commanded (zero when faulted or not enabled).
+  template <typename Role>
+  requires ArmRole<Role, N> Vec<double, N> control_step(Role& role, TimeNs now) {
     ++counters_.control_steps;
     if (now >= next_sync_) {
       ++counters_.overruns;
@@ -211,12 +204,9 @@ class ArmController {
       }
     }
     Vec<double, N> tau = Vec<double, N>::Zero();
-    in.now = now;
-    in.q = joint_angles();
-    in.qd = joint_velocities();
     const bool run = fault_ == ArmFault::kNone && all_enabled() && feedback_complete();
     if (run) {
-      tau = law.step(in).tau;
+      tau = role.step(JointSample<N>{now, joint_angles(), joint_velocities()});
       if (!tau.allFinite()) {
         tau.setZero();
         latch(ArmFault::kNonFiniteCommand);

@@ -30,14 +30,11 @@ struct NullJoint {
   void apply_torque(float tau) { torque = tau; }
 };
 
-struct ZeroLaw {
-  struct Out {
-    Vec3 tau = Vec3::Zero();
-  };
+struct ZeroRole {
   std::uint32_t steps = 0;
-  Out step(const control::FollowerInput<3>& /*in*/) {
+  Vec3 step(const JointSample<3>& /*s*/) {
     ++steps;
-    return {};
+    return Vec3::Zero();
   }
 };
 
@@ -45,7 +42,6 @@ struct ZeroLaw {
 
 template class JointBoard<NullBus, NullJoint>;
 template class ArmController<NullBus, 3>;
-template Vec3 ArmController<NullBus, 3>::control_step<ZeroLaw>(ZeroLaw&, control::FollowerInput<3>,
-                                                               TimeNs);
+template Vec3 ArmController<NullBus, 3>::control_step<ZeroRole>(ZeroRole&, TimeNs);
 
 }  // namespace antsm::node

@@ -1,24 +1,25 @@
-// The agent-link packet: what an arm controller tells its neighbours over the inter-agent
-// network (UDP on Linux, the SIL's network model in simulation), defined once and versioned.
+// The agent-link packet family: what an arm controller tells another agent over the
+// inter-agent network (UDP on Linux, the SIL's network model in simulation), defined once and
+// versioned. One header, one body per message type (agent_messages.hpp), one CRC:
 //
 //   offset  size  field
 //   0       2     magic "AN" (0x41 0x4E)
 //   2       1     version (kAgentPacketVersion; any other version is rejected)
-//   3       1     flags: bit 0 = force parameters present (chapter 6); other bits must be 0
+//   3       1     message type (AgentMessageType; unknown types are rejected)
 //   4       1     sender agent index
 //   5       1     reserved, 0
-//   6       2     total packet length in bytes, including the CRC
+//   6       2     total packet length in bytes, including the CRC (fixed per type)
 //   8       4     sequence number (wraps)
 //   12      8     sender time stamp, ns (int64)
-//   20      168   pose [p; xi] (7), pose rate (7), pose acceleration estimate (7), float64
-//   188     32    energy index, Theta_hat, regressor Phi, ||M^+||_1, float64
-//   220     216   optional: force parameters Theta_e, 3 x 9 row-major, float64
-//   end-4   4     CRC-32 (IEEE 802.3, reflected, as zlib's crc32) of every byte before it
-// All multi-byte fields little-endian. The decoder checks everything before trusting a
-// byte of the payload, and rejects non-finite numbers.
+//   20      n     body of the type: float64 fields, int64 time stamps, uint8 flags (0 or 1)
+//   20+n    4     CRC-32 (IEEE 802.3, reflected, as zlib's crc32) of every byte before it
+// All multi-byte fields little-endian. The decoder checks, in this order, the size, magic,
+// version, type (known, then the one the receiver expects), reserved byte, length field, CRC,
+// and then every body field (finite numbers, flags 0 or 1) before it hands out anything.
+// Version 1 (one state layout with an optional force block) is gone: version 2 adds the type.
 #pragma once
 
-#include "firmware/control/agent_state.hpp"
+#include "firmware/math/types.hpp"
 
 #include <array>
 #include <bit>
@@ -29,21 +30,25 @@
 
 namespace antsm::protocol {
 
-inline constexpr std::uint8_t kAgentPacketVersion = 1;
+inline constexpr std::uint8_t kAgentPacketVersion = 2;
 inline constexpr std::size_t kAgentHeaderBytes = 20;
-inline constexpr std::size_t kAgentStateBytes = 21 * 8 + 4 * 8;
-inline constexpr std::size_t kForceParameterCount = 27;
-inline constexpr std::size_t kAgentPacketBytes = kAgentHeaderBytes + kAgentStateBytes + 4;
-inline constexpr std::size_t kAgentPacketMaxBytes = kAgentPacketBytes + kForceParameterCount * 8;
-inline constexpr std::uint8_t kFlagForce = 0x01;
+inline constexpr std::size_t kAgentCrcBytes = 4;
 
-struct AgentPacket {
+enum class AgentMessageType : std::uint8_t {
+  kState = 1,         // chapters 4-5: a follower's or the leader's state
+  kTeleopMaster = 2,  // chapter 6: master to slave
+  kTeleopSlave = 3,   // chapter 6: slave to master
+  kSmmsMotion = 4,    // chapter 7: master to leader
+  kSmmsWrench = 5,    // chapter 7: leader to master
+  kSmmsForward = 6,   // chapter 7: leader to follower
+};
+inline constexpr std::uint8_t kLastAgentMessageType = 6;
+
+struct AgentHeader {
+  AgentMessageType type = AgentMessageType::kState;
   std::uint8_t sender = 0;
   std::uint32_t sequence = 0;
   TimeNs sent = 0;
-  control::AgentState state{};
-  bool has_force = false;
-  std::array<double, kForceParameterCount> force{};
 };
 
 enum class PacketError : std::uint8_t {
@@ -51,11 +56,16 @@ enum class PacketError : std::uint8_t {
   kTooShort,
   kBadMagic,
   kUnknownVersion,
-  kUnknownFlags,
+  kUnknownType,
+  kUnexpectedType,  // a valid type, but not the one this receiver takes
+  kReservedNotZero,
   kLengthMismatch,
   kBadChecksum,
   kNonFinite,
+  kBadFlag,      // a flag byte other than 0 or 1
+  kWrongSender,  // (receivers) not the agent this link belongs to
 };
+inline constexpr std::size_t kPacketErrorKinds = 12;
 
 constexpr std::uint32_t crc32(std::span<const std::uint8_t> bytes) {
   std::uint32_t c = 0xFFFFFFFFU;
@@ -70,15 +80,30 @@ constexpr std::uint32_t crc32(std::span<const std::uint8_t> bytes) {
 
 namespace detail {
 
+// Body field visitors: a message's fields(self, visitor) names each field once, in wire order,
+// for both directions. Matrices go row by row.
 class Writer {
  public:
   explicit Writer(std::span<std::uint8_t> out) : out_(out) {}
+  // Past the end of out nothing is written, but size() still counts: the caller compares it.
   void u(std::uint64_t v, std::size_t bytes) {
-    for (std::size_t k = 0; k < bytes; ++k) {
-      out_[at_++] = static_cast<std::uint8_t>((v >> (8U * k)) & 0xFFU);
+    for (std::size_t k = 0; k < bytes; ++k, ++at_) {
+      if (at_ < out_.size()) {
+        out_[at_] = static_cast<std::uint8_t>((v >> (8U * k)) & 0xFFU);
+      }
     }
   }
-  void f64(double v) { u(std::bit_cast<std::uint64_t>(v), 8); }
+  void operator()(const double& v) { u(std::bit_cast<std::uint64_t>(v), 8); }
+  void operator()(const std::int64_t& v) { u(static_cast<std::uint64_t>(v), 8); }
+  void operator()(const bool& v) { u(v ? 1U : 0U, 1); }
+  template <int R, int C, int O, int MR, int MC>
+  void operator()(const Eigen::Matrix<double, R, C, O, MR, MC>& m) {
+    for (int r = 0; r < R; ++r) {
+      for (int c = 0; c < C; ++c) {
+        (*this)(m(r, c));
+      }
+    }
+  }
   std::size_t size() const { return at_; }
 
  private:
@@ -89,127 +114,156 @@ class Writer {
 class Reader {
  public:
   explicit Reader(std::span<const std::uint8_t> in) : in_(in) {}
+  // Past the end of in a field reads as zero and complete() turns false.
   std::uint64_t u(std::size_t bytes) {
     std::uint64_t v = 0;
-    for (std::size_t k = 0; k < bytes; ++k) {
-      v |= static_cast<std::uint64_t>(in_[at_++]) << (8U * k);
+    for (std::size_t k = 0; k < bytes; ++k, ++at_) {
+      if (at_ < in_.size()) {
+        v |= static_cast<std::uint64_t>(in_[at_]) << (8U * k);
+      }
     }
     return v;
   }
-  double f64() { return std::bit_cast<double>(u(8)); }
+  void operator()(double& v) {
+    v = std::bit_cast<double>(u(8));
+    finite_ = finite_ && std::isfinite(v);
+  }
+  void operator()(std::int64_t& v) { v = static_cast<std::int64_t>(u(8)); }
+  void operator()(bool& v) {
+    const auto b = u(1);
+    flags_ok_ = flags_ok_ && b <= 1U;
+    v = b == 1U;
+  }
+  template <int R, int C, int O, int MR, int MC>
+  void operator()(Eigen::Matrix<double, R, C, O, MR, MC>& m) {
+    for (int r = 0; r < R; ++r) {
+      for (int c = 0; c < C; ++c) {
+        (*this)(m(r, c));
+      }
+    }
+  }
+  bool finite() const { return finite_; }
+  bool flags_ok() const { return flags_ok_; }
+  bool complete() const { return at_ == in_.size(); }
 
  private:
   std::span<const std::uint8_t> in_;
   std::size_t at_ = 0;
+  bool finite_ = true;
+  bool flags_ok_ = true;
 };
+
+constexpr std::uint32_t le(std::span<const std::uint8_t> b, std::size_t at, std::size_t n) {
+  std::uint32_t v = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    v |= static_cast<std::uint32_t>(b[at + k]) << (8U * k);
+  }
+  return v;
+}
 
 }  // namespace detail
 
-// Encodes into out (at least kAgentPacketMaxBytes); returns the packet length.
-inline std::size_t encode_agent_packet(const AgentPacket& p,
-                                       std::span<std::uint8_t, kAgentPacketMaxBytes> out) {
-  const std::size_t length = p.has_force ? kAgentPacketMaxBytes : kAgentPacketBytes;
+// What a message body type provides (agent_messages.hpp).
+template <typename M>
+concept AgentMessage = requires(M& m, const M& c, detail::Writer& w, detail::Reader& r) {
+  { M::kType } -> std::convertible_to<AgentMessageType>;
+  { M::kBodyBytes } -> std::convertible_to<std::size_t>;
+  M::fields(c, w);
+  M::fields(m, r);
+};
+
+template <AgentMessage M>
+inline constexpr std::size_t kPacketBytes = kAgentHeaderBytes + M::kBodyBytes + kAgentCrcBytes;
+
+// Encodes header h (its type is M's) and body m into out; returns the packet length, 0 if out
+// is too small.
+template <AgentMessage M>
+std::size_t encode_agent_message(const AgentHeader& h, const M& m, std::span<std::uint8_t> out) {
+  constexpr std::size_t kLength = kPacketBytes<M>;
+  if (out.size() < kLength) {
+    return 0;
+  }
   detail::Writer w(out);
   w.u(0x41, 1);
   w.u(0x4E, 1);
   w.u(kAgentPacketVersion, 1);
-  w.u(p.has_force ? kFlagForce : 0U, 1);
-  w.u(p.sender, 1);
+  w.u(static_cast<std::uint8_t>(M::kType), 1);
+  w.u(h.sender, 1);
   w.u(0, 1);
-  w.u(length, 2);
-  w.u(p.sequence, 4);
-  w.u(static_cast<std::uint64_t>(p.sent), 8);
-  for (const Vec7* v : {&p.state.pose, &p.state.pose_rate, &p.state.pose_accel}) {
-    for (int k = 0; k < 7; ++k) {
-      w.f64((*v)(k));
-    }
+  w.u(kLength, 2);
+  w.u(h.sequence, 4);
+  w.u(static_cast<std::uint64_t>(h.sent), 8);
+  M::fields(m, w);
+  if (w.size() != kLength - kAgentCrcBytes) {  // a body whose kBodyBytes is wrong
+    return 0;
   }
-  w.f64(p.state.energy_index);
-  w.f64(p.state.theta_hat);
-  w.f64(p.state.regressor);
-  w.f64(p.state.inertia_pinv_norm);
-  if (p.has_force) {
-    for (double v : p.force) {
-      w.f64(v);
-    }
-  }
-  const std::uint32_t crc = crc32(std::span<const std::uint8_t>(out.data(), w.size()));
-  w.u(crc, 4);
-  return w.size();
+  w.u(crc32(out.first(w.size())), 4);
+  return kLength;
 }
 
-struct DecodedPacket {
-  PacketError error = PacketError::kNone;
-  AgentPacket packet{};
-};
-
-inline DecodedPacket decode_agent_packet(std::span<const std::uint8_t> in) {
-  DecodedPacket d;
-  if (in.size() < kAgentPacketBytes) {
-    d.error = PacketError::kTooShort;
-    return d;
+// The header checks every packet passes whatever its type (size, magic, version, a known type,
+// reserved byte); on kNone h holds the header fields.
+inline PacketError peek_agent_header(std::span<const std::uint8_t> in, AgentHeader& h) {
+  if (in.size() < kAgentHeaderBytes + kAgentCrcBytes) {
+    return PacketError::kTooShort;
   }
   if (in[0] != 0x41 || in[1] != 0x4E) {
-    d.error = PacketError::kBadMagic;
-    return d;
+    return PacketError::kBadMagic;
   }
   if (in[2] != kAgentPacketVersion) {
-    d.error = PacketError::kUnknownVersion;
-    return d;
+    return PacketError::kUnknownVersion;
   }
-  const std::uint8_t flags = in[3];
-  if ((flags & ~kFlagForce) != 0 || in[5] != 0) {
-    d.error = PacketError::kUnknownFlags;
-    return d;
+  if (in[3] == 0 || in[3] > kLastAgentMessageType) {
+    return PacketError::kUnknownType;
   }
-  const std::size_t length =
-      static_cast<std::size_t>(in[6]) | (static_cast<std::size_t>(in[7]) << 8U);
-  const std::size_t expected = (flags & kFlagForce) != 0 ? kAgentPacketMaxBytes : kAgentPacketBytes;
-  if (length != expected || in.size() != expected) {
-    d.error = PacketError::kLengthMismatch;
-    return d;
-  }
-  detail::Reader crc_in(in.subspan(length - 4, 4));
-  if (crc32(in.first(length - 4)) != static_cast<std::uint32_t>(crc_in.u(4))) {
-    d.error = PacketError::kBadChecksum;
-    return d;
-  }
-  detail::Reader r(in.subspan(4));
-  AgentPacket& p = d.packet;
-  p.sender = static_cast<std::uint8_t>(r.u(1));
-  r.u(3);  // reserved, length
-  p.sequence = static_cast<std::uint32_t>(r.u(4));
-  p.sent = static_cast<TimeNs>(r.u(8));
-  for (Vec7* v : {&p.state.pose, &p.state.pose_rate, &p.state.pose_accel}) {
-    for (int k = 0; k < 7; ++k) {
-      (*v)(k) = r.f64();
-    }
-  }
-  p.state.energy_index = r.f64();
-  p.state.theta_hat = r.f64();
-  p.state.regressor = r.f64();
-  p.state.inertia_pinv_norm = r.f64();
-  p.has_force = (flags & kFlagForce) != 0;
-  if (p.has_force) {
-    for (double& v : p.force) {
-      v = r.f64();
-    }
-  }
-  bool finite = p.state.pose.allFinite() && p.state.pose_rate.allFinite() &&
-                p.state.pose_accel.allFinite() && std::isfinite(p.state.energy_index) &&
-                std::isfinite(p.state.theta_hat) && std::isfinite(p.state.regressor) &&
-                std::isfinite(p.state.inertia_pinv_norm);
-  for (double v : p.force) {
-    finite = finite && std::isfinite(v);
-  }
-  if (!finite) {
-    d.error = PacketError::kNonFinite;
-  }
-  return d;
+  h.type = static_cast<AgentMessageType>(in[3]);
+  h.sender = in[4];
+  h.sequence = detail::le(in, 8, 4);
+  h.sent = static_cast<TimeNs>(static_cast<std::uint64_t>(detail::le(in, 12, 4)) |
+                               (static_cast<std::uint64_t>(detail::le(in, 16, 4)) << 32U));
+  return PacketError::kNone;
 }
 
-// Receiver-side ordering: accepts a packet only if its sequence number is newer than the
-// last accepted one (serial-number arithmetic, RFC 1982, so the 32-bit counter may wrap).
+// Decodes a packet of type M. On kNone, h and m hold the packet; otherwise m is untouched.
+template <AgentMessage M>
+PacketError decode_agent_message(std::span<const std::uint8_t> in, AgentHeader& h, M& m) {
+  AgentHeader head;
+  if (const PacketError e = peek_agent_header(in, head); e != PacketError::kNone) {
+    return e;
+  }
+  if (head.type != M::kType) {
+    return PacketError::kUnexpectedType;
+  }
+  if (in[5] != 0) {
+    return PacketError::kReservedNotZero;
+  }
+  constexpr std::size_t kLength = kPacketBytes<M>;
+  if (detail::le(in, 6, 2) != kLength || in.size() != kLength) {
+    return PacketError::kLengthMismatch;
+  }
+  if (crc32(in.first(kLength - kAgentCrcBytes)) != detail::le(in, kLength - kAgentCrcBytes, 4)) {
+    return PacketError::kBadChecksum;
+  }
+  M body{};
+  detail::Reader r(in.subspan(kAgentHeaderBytes, M::kBodyBytes));
+  M::fields(body, r);
+  if (!r.complete()) {  // a body whose kBodyBytes is wrong
+    return PacketError::kLengthMismatch;
+  }
+  if (!r.finite()) {
+    return PacketError::kNonFinite;
+  }
+  if (!r.flags_ok()) {
+    return PacketError::kBadFlag;
+  }
+  h = head;
+  m = body;
+  return PacketError::kNone;
+}
+
+// Receiver-side ordering by sequence number: accepts a packet only if its number is newer
+// than the last accepted one (serial-number arithmetic, RFC 1982, so the 32-bit counter may
+// wrap).
 class SequenceFilter {
  public:
   bool accept(std::uint32_t seq) {

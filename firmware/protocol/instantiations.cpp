@@ -1,6 +1,8 @@
 // The protocol layer is header-only; this translation unit puts its templates for both
 // precisions (double on the arm controller, float on the joint boards) into the firmware
 // library, so every header is compiled with the firmware flags on host and target.
+#include "firmware/protocol/agent_inbox.hpp"
+#include "firmware/protocol/agent_messages.hpp"
 #include "firmware/protocol/agent_packet.hpp"
 #include "firmware/protocol/bus_load.hpp"
 #include "firmware/protocol/can_frame.hpp"
@@ -12,6 +14,7 @@
 #include "firmware/protocol/nmt.hpp"
 #include "firmware/protocol/object_dictionary.hpp"
 #include "firmware/protocol/sdo_server.hpp"
+#include "hal/agent_link.hpp"
 
 namespace antsm::protocol {
 template Scaled16 to_permille<float>(float, float);
@@ -21,6 +24,13 @@ template double from_permille<double>(std::int16_t, double);
 template Scaled16 to_velocity_units<float>(float);
 template Scaled16 to_velocity_units<double>(double);
 template class HeartbeatConsumer<8>;
+template class AgentInbox<StateMessage>;
+template class AgentInbox<TeleopMasterMessage>;
+template class AgentInbox<TeleopSlaveMessage>;
+template class AgentInbox<SmmsMotionMessage>;
+template class AgentInbox<SmmsWrenchMessage>;
+template class AgentInbox<SmmsForwardMessage>;
+static_assert(kAgentPacketMaxBytes <= hal::kMaxDatagramBytes, "a packet must fit one datagram");
 
 // The budget of the default configuration is a compile-time fact (issue: <= 70 %).
 static_assert(worst_case_frame_bits(8) == 135 && worst_case_frame_bits(0) == 55);

@@ -1,57 +1,43 @@
-// What crosses the simulated inter-agent network: bytes, not structs. Every agent state is
-// sent as the versioned, checksummed agent packet of firmware/protocol/agent_packet.hpp
-// (sender, sequence number, sender time stamp, pose, rate, acceleration estimate, energy
-// index, adaptive estimates) and decoded on arrival; a packet the decoder rejects is counted
-// and never reaches the control law. Fixed size: a packet is at most kAgentPacketMaxBytes.
+// What crosses the simulated inter-agent network: bytes, not structs. Every message an agent
+// sends is an encoded packet of the firmware's agent-packet family
+// (firmware/protocol/agent_packet.hpp, agent_messages.hpp) and is decoded on arrival by the
+// receiver's firmware inbox (agent_inbox.hpp); a packet the inbox rejects is counted there and
+// never reaches a control law. Fixed size: a packet is at most kAgentPacketMaxBytes.
 #pragma once
 
-#include "firmware/control/agent_state.hpp"
-#include "firmware/protocol/agent_packet.hpp"
+#include "firmware/protocol/agent_inbox.hpp"
+#include "firmware/protocol/agent_messages.hpp"
 #include "sil/net/channel.hpp"
 
 #include <array>
 #include <cstdint>
+#include <span>
 
 namespace antsm::sil {
 
 struct WireBytes {
   std::array<std::uint8_t, protocol::kAgentPacketMaxBytes> bytes{};
   std::uint16_t size = 0;
+  std::span<const std::uint8_t> view() const { return {bytes.data(), size}; }
 };
 
-inline WireBytes encode_for_wire(std::uint8_t sender, std::uint32_t sequence, TimeNs sent,
-                                 const control::AgentState& state) {
-  protocol::AgentPacket p;
-  p.sender = sender;
-  p.sequence = sequence;
-  p.sent = sent;
-  p.state = state;
+// One message of the sending agent, numbered and stamped by its outbox.
+template <protocol::AgentMessage M>
+WireBytes encode_for_wire(protocol::AgentOutbox& out, TimeNs now, const M& m) {
   WireBytes w;
-  w.size = static_cast<std::uint16_t>(protocol::encode_agent_packet(p, w.bytes));
+  w.size = static_cast<std::uint16_t>(out.encode(now, m, w.bytes));
   return w;
 }
 
-// The receiving end of a link: decodes each arriving packet into the hold-last receiver the
-// control law reads.
-class DecodingReceiver {
+// The receiving end of a channel: each arriving datagram goes to the firmware inbox.
+template <protocol::AgentMessage M>
+class InboxDelivery {
  public:
-  explicit DecodingReceiver(HoldLastReceiver<control::AgentState>& out) : out_(&out) {}
-
-  void accept(const Packet<WireBytes>& p) {
-    const auto d = protocol::decode_agent_packet(
-        std::span<const std::uint8_t>(p.payload.bytes.data(), p.payload.size));
-    if (d.error != protocol::PacketError::kNone) {
-      ++rejected_;
-      return;
-    }
-    out_->accept(Packet<control::AgentState>{d.packet.sequence, d.packet.sent, d.packet.state});
-  }
-
-  std::uint64_t rejected() const { return rejected_; }
+  explicit InboxDelivery(protocol::AgentInbox<M>& inbox) : inbox_(&inbox) {}
+  void accept(const Packet<WireBytes>& p) { inbox_->accept(p.payload.view()); }
 
  private:
-  HoldLastReceiver<control::AgentState>* out_;
-  std::uint64_t rejected_ = 0;
+  protocol::AgentInbox<M>* inbox_;
 };
 
 }  // namespace antsm::sil

@@ -81,10 +81,10 @@ bool group_has_reference(const Scenario& base, const std::string& group,
   });
 }
 
-// A run-level metric (a key of the whole run such as "teleop.error.mean" or
+// A run-level metric (a key of the run's kind such as "teleop.error.mean" or
 // "smms.squeeze_max") has one column; any other metric is per agent ("agents.<name>.<metric>").
-bool run_level(const std::string& metric) {
-  return metric.rfind("teleop.", 0) == 0 || metric.rfind("smms.", 0) == 0;
+bool run_level(const Scenario& base, const std::string& metric) {
+  return metric.rfind(std::string(kind_name(base)) + ".", 0) == 0;
 }
 
 void write_group_header(std::ostringstream& m, const Scenario& base, const std::string& group,
@@ -96,7 +96,7 @@ void write_group_header(std::ostringstream& m, const Scenario& base, const std::
       m << " " << metric << " thesis |";
       ++cols;
     }
-    if (run_level(metric)) {
+    if (run_level(base, metric)) {
       m << " " << metric << " ours |";
       ++cols;
       continue;
@@ -121,7 +121,7 @@ void write_case_row(std::ostringstream& m, const Scenario& base, const CaseSpec&
       const ThesisReference* ref = reference(c, metric);
       m << " " << (ref != nullptr ? num(ref->value) : "") << " |";
     }
-    if (run_level(metric)) {
+    if (run_level(base, metric)) {
       m << " " << value(r, metric) << " |";
       continue;
     }

@@ -1,9 +1,8 @@
 #include "sil/report/run_report.hpp"
 
 #include "sil/report/atomic_file.hpp"
-#include "sil/report/plotter.hpp"
-#include "sil/report/smms_report.hpp"
-#include "sil/report/teleop_report.hpp"
+#include "sil/report/report_format.hpp"
+#include "sil/sim/run_kind.hpp"
 
 #include <toml++/toml.h>
 
@@ -15,25 +14,6 @@
 namespace antsm::sil {
 
 namespace {
-
-std::string sci(double v, int digits = 3) {
-  if (!std::isfinite(v)) {
-    return "n/a";
-  }
-  std::ostringstream s;
-  s << std::scientific << std::setprecision(digits) << v;
-  return s.str();
-}
-
-std::string fixed(double v, int digits = 3) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
-
-const char* yes(bool b) {
-  return b ? "yes" : "no";
-}
 
 toml::table box_table(const BoxStats& b) {
   return toml::table{{"n", static_cast<std::int64_t>(b.n)},
@@ -52,21 +32,14 @@ toml::table box_table(const BoxStats& b) {
 
 namespace {
 
-// The per-link figures and, for a teleoperation or cooperation run, the "teleop.*" or
-// "smms.*" keys.
-void add_run_level_values(std::map<std::string, double>& v, const RunResult& r) {
+// The per-link figures.
+void add_link_values(std::map<std::string, double>& v, const RunResult& r) {
   for (const auto& l : r.links) {
     const std::string p = "links." + l.from + "_to_" + l.to + ".";
     v[p + "loss_rate"] = l.stats.loss_rate();
     v[p + "mean_burst"] = l.stats.mean_burst();
     v[p + "mean_delay_s"] = l.stats.mean_delay_s();
     v[p + "max_age_s"] = l.max_age_s;
-  }
-  if (r.teleop) {
-    add_teleop_values(v, *r.teleop);
-  }
-  if (r.smms) {
-    add_smms_values(v, *r.smms);
   }
 }
 
@@ -143,7 +116,8 @@ std::map<std::string, double> summary_values(const Scenario& sc, const RunResult
   v["agents.all.error.iqr"] = r.pooled_error.iqr;
   v["agents.all.error.max"] = r.pooled_error.max;
   v["agents.all.error.outliers"] = static_cast<double>(r.pooled_error.outliers);
-  add_run_level_values(v, r);
+  add_link_values(v, r);
+  kind_of(sc).add_values(r, v);
   return v;
 }
 
@@ -181,15 +155,6 @@ toml::table agent_table(const AgentResult& a) {
   return t;
 }
 
-// A run-level section of summary.json: head plus the values with their prefix dropped.
-toml::table prefixed_table(toml::table head, const std::map<std::string, double>& values,
-                           const std::string& prefix) {
-  for (const auto& [k, value] : values) {
-    head.insert(k.substr(prefix.size()), value);
-  }
-  return head;
-}
-
 }  // namespace
 
 std::string summary_json(const Scenario& sc, const RunResult& r) {
@@ -212,27 +177,19 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
                                  {"wall_s", r.wall_s},
                                  {"realtime_factor", r.wall_s > 0 ? r.simulated_s / r.wall_s : 0.0},
                                  {"control_steps", static_cast<std::int64_t>(r.control_steps)}});
-  if (r.teleop) {  // the fixed master-slave pair: no graph; the chapter-6 figures instead
-    std::map<std::string, double> t;
-    add_teleop_values(t, *r.teleop);
-    root.insert("teleop", prefixed_table(toml::table{{"scheme", r.teleop->scheme},
-                                                     {"master", r.teleop->master},
-                                                     {"slave", r.teleop->slave}},
-                                         t, "teleop."));
-  } else if (r.smms) {  // one master, two slaves holding an object: the chapter-7 figures
-    std::map<std::string, double> s;
-    add_smms_values(s, *r.smms);
-    root.insert("smms", prefixed_table(toml::table{{"master", r.smms->master},
-                                                   {"leader", r.smms->leader},
-                                                   {"follower", r.smms->follower}},
-                                       s, "smms."));
-  } else {
-    root.insert("graph",
-                toml::table{{"leader_globally_reachable", r.graph.leader_globally_reachable},
-                            {"followers_strongly_connected", r.graph.followers_strongly_connected},
-                            {"followers_weakly_connected", r.graph.followers_weakly_connected},
-                            {"followers_balanced", r.graph.followers_balanced}});
+  const SummarySection kind = kind_of(sc).summary_section(r);
+  toml::table section;
+  for (const auto& [k, text] : kind.text) {
+    section.insert(k, text);
   }
+  for (const auto& [k, flag] : kind.flags) {
+    section.insert(k, flag);
+  }
+  for (const auto& [k, value] : kind.values) {
+    section.insert(k, value);
+  }
+  root.insert("kind", kind_of(sc).name());
+  root.insert(kind.name, section);
   toml::table agents;
   for (const auto& a : r.agents) {
     agents.insert(a.name, agent_table(a));
@@ -273,251 +230,17 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
   return s.str();
 }
 
-namespace {
-
-// Each arm's CAN bus when the controllers ran inside the nodes.
-void write_bus_section(std::ostream& m, const RunResult& r) {
-  if (r.agents.empty() || !r.agents.front().bus) {
-    m << "\n## CAN buses\n\nDirect wiring: the laws were called without the CAN nodes.\n";
-    return;
-  }
-  m << "\n## CAN buses\n\nEach arm's controller ran in its arm-controller node; joint state "
-       "and torques crossed the arm's bus (1 SYNC, one feedback PDO per joint and one shared "
-       "command PDO per period).\n\n"
-    << "| agent | bus load | frames | arm fault | loop overruns | stale steps | tx refused | "
-       "rx overruns | watchdog expiries | rejected frames |\n"
-    << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& a : r.agents) {
-    if (!a.bus) {
-      continue;
-    }
-    const NodeBusStats& b = *a.bus;
-    m << "| " << a.name << " | " << fixed(100.0 * b.load, 1) << "% | " << b.frames << " | "
-      << name_of(b.fault) << " | " << b.overruns << " | " << b.stale_steps << " | " << b.tx_failures
-      << " | " << b.rx_overruns << " | " << b.watchdog_expiries << " | " << b.rejected_frames
-      << " |\n";
-  }
-}
-
-// §4.3: noise estimates against the truth, velocity estimation, energy index, selection.
-void write_estimation_section(std::ostream& m, const RunResult& r) {
-  const bool any = std::any_of(r.agents.begin(), r.agents.end(), [](const AgentResult& a) {
-    return a.estimated || a.energy_index.n > 0;
-  });
-  if (!any) {
-    return;
-  }
-  m << "\n## Estimation and neighbour selection (§4.3)\n\n"
-    << "| agent | R true (rad^2) | R estimate (rad^2) | V_q true / estimate (rad^2/s) | velocity "
-       "error RMS (rad/s) | P repairs / resets | energy index mean / min | neighbours used |\n"
-    << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  const auto triple = [](const Vec3& v) { return sci(v(0)) + ", " + sci(v(1)) + ", " + sci(v(2)); };
-  for (const auto& a : r.agents) {
-    m << "| " << a.name << " | ";
-    if (a.estimated) {
-      m << triple(a.measurement_variance_true) << " | " << triple(a.measurement_variance_estimate)
-        << " | " << triple(a.position_intensity_true) << " / "
-        << triple(a.position_intensity_estimate) << " | " << sci(a.velocity_error_rms) << " | "
-        << a.covariance_repairs << " / " << a.covariance_resets << " | ";
-    } else {
-      m << "- | - | - | - | - | ";
-    }
-    if (a.energy_index.n > 0) {
-      m << fixed(a.energy_index.mean, 3) << " / " << fixed(a.energy_index.min, 3) << " | "
-        << fixed(100.0 * a.selected_fraction, 1) << "% |\n";
-    } else {
-      m << "- | - |\n";
-    }
-  }
-}
-
-}  // namespace
-
-std::string thesis_reference_section(const Scenario& sc, const RunResult& r) {
-  if (sc.references.empty()) {
-    return "";
-  }
-  std::ostringstream m;
-  m << "## Against the thesis\n\n| quantity | thesis | ours | unit |\n| --- | --- | --- | --- |\n";
-  const auto values = summary_values(sc, r);
-  for (const auto& ref : sc.references) {
-    const auto it = values.find(ref.metric);
-    m << "| " << ref.label << " | " << sci(ref.value) << " | "
-      << (it != values.end() ? sci(it->second) : "missing: " + ref.metric) << " | " << ref.unit
-      << " |\n";
-  }
-  m << "\n";
-  return m.str();
-}
-
 std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_plots) {
-  if (r.teleop) {
-    return teleop_report_markdown(sc, r, with_plots);
-  }
-  if (r.smms) {
-    return smms_report_markdown(sc, r, with_plots);
-  }
-  std::ostringstream m;
-  m << "# " << sc.name << "\n\n";
-  if (!sc.description.empty()) {
-    m << sc.description << "\n\n";
-  }
-  if (!sc.thesis_section.empty()) {
-    m << "Thesis: " << sc.thesis_section << ". ";
-  }
-  m << "Scenario file: `" << sc.file << "`, seed " << sc.seed << ".";
-  if (!sc.overrides.empty()) {
-    m << " Overrides:";
-    for (const auto& o : sc.overrides) {
-      m << " `" << o << "`";
-    }
-  }
-  m << "\n\n";
-  m << "Simulated " << fixed(r.simulated_s, 2) << " s in " << fixed(r.wall_s, 2) << " s wall ("
-    << fixed(r.wall_s > 0 ? r.simulated_s / r.wall_s : 0.0, 0) << "x real time); control period "
-    << sc.control_period_s * 1e3 << " ms, physics step " << sc.physics_step_s * 1e3 << " ms.\n\n";
-  m << thesis_reference_section(sc, r);
-  m << "## Tracking error ||p_i - p_0|| over [" << sc.metrics_from_s << ", " << sc.metrics_to_s
-    << "] s\n\n"
-    << "| agent | mean (m) | median (m) | IQR (m) | outliers | max (m) | final (m) | max abs "
-       "torque (N m) | saturated |\n"
-    << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& a : r.agents) {
-    m << "| " << a.name << " (" << a.model << ") | " << sci(a.error.mean) << " | "
-      << sci(a.error.median) << " | [" << sci(a.error.q1) << ", " << sci(a.error.q3) << "] | "
-      << a.error.outliers << " | " << sci(a.error.max) << " | " << sci(a.final_error) << " | "
-      << fixed(a.max_abs_torque(0)) << ", " << fixed(a.max_abs_torque(1)) << ", "
-      << fixed(a.max_abs_torque(2)) << " | " << fixed(100.0 * a.saturated_fraction, 1) << "% |\n";
-    if (a.diverged) {
-      m << "\n**" << a.name << " diverged** (non-finite plant state).\n\n";
-    }
-  }
-  write_estimation_section(m, r);
-  write_bus_section(m, r);
-  m << "\n## Network\n\nGraph: leader globally reachable: "
-    << yes(r.graph.leader_globally_reachable)
-    << "; followers strongly connected: " << yes(r.graph.followers_strongly_connected)
-    << ", weakly connected: " << yes(r.graph.followers_weakly_connected)
-    << ", balanced: " << yes(r.graph.followers_balanced) << ".\n\n"
-    << "| link | weight | sent | loss rate | mean burst | delay min / mean / max (ms) | max "
-       "equivalent delay (ms) | out of order |\n"
-    << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& l : r.links) {
-    m << "| " << l.from << " -> " << l.to << " | " << l.weight << " | " << l.stats.sent << " | "
-      << fixed(100.0 * l.stats.loss_rate(), 2) << "% | " << fixed(l.stats.mean_burst(), 2) << " | "
-      << fixed(1e3 * l.stats.delay_min_s, 2) << " / " << fixed(1e3 * l.stats.mean_delay_s(), 2)
-      << " / " << fixed(1e3 * l.stats.delay_max_s, 2) << " | " << fixed(1e3 * l.max_age_s, 1)
-      << " | " << l.stale << " |\n";
-  }
-  if (with_plots) {
-    m << "\n## Plots\n\n![tracking](tracking.png)\n\n![errors](errors.png)\n\n"
-      << "![torques](torques.png)\n\n![network](network.png)\n";
-    if (sc.controller.estimator.enabled) {
-      m << "\n![estimation](estimation.png)\n";
-    }
-    if (!sc.controller.energy.damping.empty()) {
-      m << "\n![energy](energy.png)\n";
-    }
-  }
-  m << "\nFiles: `timeseries.csv` (time series), `summary.json` (all figures above).\n";
-  return m.str();
+  return kind_of(sc).report(sc, r, with_plots);
 }
-
-namespace {
-
-using Columns = std::vector<std::string>;
-
-// The columns of the table that end in suffix (and start with prefix).
-Columns with_suffix(const Columns& cols, const std::string& suffix,
-                    const std::string& prefix = "") {
-  Columns out;
-  for (const auto& c : cols) {
-    if (c.size() > suffix.size() &&
-        c.compare(c.size() - suffix.size(), suffix.size(), suffix) == 0 &&
-        c.rfind(prefix, 0) == 0) {
-      out.push_back(c);
-    }
-  }
-  return out;
-}
-
-// Per arm: the columns that start with <arm>_<stem> (and are longer than that).
-std::vector<PlotPanel> per_arm(const Scenario& sc, const Columns& cols, const std::string& stem,
-                               const std::string& unit) {
-  std::vector<PlotPanel> out;
-  for (const auto& a : sc.arms) {
-    const std::string head = a.name + "_" + stem;
-    Columns c;
-    for (const auto& col : cols) {
-      if (col.rfind(head, 0) == 0 && col.size() > head.size()) {
-        c.push_back(col);
-      }
-    }
-    out.push_back({a.name + " " + unit, c});
-  }
-  return out;
-}
-
-// §4.3: Fig. 4.17, 4.18(a) and 4.21 counterparts.
-void write_estimation_plots(const Scenario& sc, const Columns& cols, const std::string& csv,
-                            const std::filesystem::path& dir) {
-  if (sc.controller.estimator.enabled) {
-    std::vector<PlotPanel> est = per_arm(sc, cols, "R", "R [rad^2]");
-    est.push_back({"velocity error [rad/s]", with_suffix(cols, "_qd_err")});
-    const std::string a0 = sc.arms.front().name;
-    est.push_back({a0 + " q1 [rad] (Fig. 4.17)", {a0 + "_qm1", a0 + "_q1", a0 + "_qhat1"}});
-    plot_timeseries(csv, dir / "estimation.png",
-                    sc.name + ": measurement-noise estimates (4.33), dashed: true (Fig. 4.18a)",
-                    est);
-  }
-  if (!sc.controller.energy.damping.empty()) {
-    std::vector<PlotPanel> en{{"energy index", with_suffix(cols, "_varpi")},
-                              {"||E|| [J]", with_suffix(cols, "_E")}};
-    if (sc.controller.selection.enabled) {
-      for (const auto& a : sc.arms) {
-        const auto c = with_suffix(cols, "_to_" + a.name + "_omega");
-        if (!c.empty()) {
-          en.push_back({"Omega into " + a.name, c});
-        }
-      }
-    }
-    plot_timeseries(csv, dir / "energy.png",
-                    sc.name + ": energy indexes (4.35) and selection indexes (Fig. 4.21)", en);
-  }
-}
-
-void write_plots(const Scenario& sc, const Columns& cols, const std::filesystem::path& dir) {
-  std::vector<PlotPanel> tracking;
-  for (const char* axis : {"x", "y", "z"}) {
-    const auto c = with_suffix(cols, std::string("_") + axis);  // L_<axis> (leader) first
-    tracking.push_back({std::string(axis) + " [m]", c});
-  }
-  const std::string csv = (dir / "timeseries.csv").string();
-  plot_timeseries(csv, dir / "tracking.png", sc.name + ": end-effector positions (L: leader)",
-                  tracking);
-  plot_timeseries(csv, dir / "errors.png", sc.name + ": tracking error ||p_i - p_0||",
-                  {{"error [m]", with_suffix(cols, "_e")}});
-  plot_timeseries(csv, dir / "torques.png", sc.name + ": applied joint torques",
-                  per_arm(sc, cols, "tau", "torque [N m]"));
-  plot_timeseries(
-      csv, dir / "network.png", sc.name + ": equivalent delay (3.34) and losses",
-      {{"age [ms]", with_suffix(cols, "_age_ms")}, {"lost", with_suffix(cols, "_lost")}});
-  write_estimation_plots(sc, cols, csv, dir);
-}
-
-}  // namespace
 
 void write_run_outputs(const Scenario& sc, const RunResult& r, const CsvTable& timeseries,
                        const std::filesystem::path& dir, bool plots) {
   std::filesystem::create_directories(dir);
   timeseries.write(dir / "timeseries.csv");
   write_file_atomically(dir / "summary.json", summary_json(sc, r));
-  if (plots && r.teleop) {
-    write_teleop_plots(sc, dir);
-  } else if (plots && r.smms) {
-    write_smms_plots(sc, dir);
-  } else if (plots) {
-    write_plots(sc, timeseries.columns(), dir);
+  if (plots) {
+    kind_of(sc).plots(sc, timeseries.columns(), dir);
   }
   write_file_atomically(dir / "report.md", report_markdown(sc, r, plots));
 }

@@ -3,7 +3,8 @@
 //                   per-link equivalent delays and loss flags)
 //   summary.json    scenario, run figures, per-agent metrics, per-link network figures
 //   report.md       the page a person reads first: set-up, results, the thesis's numbers
-//   *.png           tracking, errors, torques and network plots (matplotlib)
+//   *.png           the plots of the run's kind (matplotlib)
+// What is on the page and in the plots is the run kind's (sil/sim/run_kind.hpp).
 #pragma once
 
 #include "sil/sim/simulation.hpp"
@@ -20,9 +21,6 @@ std::map<std::string, double> summary_values(const Scenario& sc, const RunResult
 
 std::string summary_json(const Scenario& sc, const RunResult& r);
 std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_plots);
-// The "Against the thesis" table of a report: the scenario's [[reference]] values beside
-// ours (empty without references).
-std::string thesis_reference_section(const Scenario& sc, const RunResult& r);
 
 // Writes all outputs into dir (created if needed). Plots only when plots is true.
 void write_run_outputs(const Scenario& sc, const RunResult& r, const CsvTable& timeseries,

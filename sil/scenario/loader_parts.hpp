@@ -55,5 +55,10 @@ std::vector<CaseSpec> read_cases(std::vector<TableReader> tables);
 std::vector<CaseSpec> expand_case_grid(TableReader g);
 void read_drive(TableReader& r, ArmSpec& a, const model::JointLimits<3>& limits);
 std::string check_wiring(const Scenario& s);
+// "omni" or "two_link" (a value the reader has checked), and one [[arm]] table (arm_loader.cpp).
+ArmKind arm_kind(const std::string& s);
+ArmSpec read_arm(TableReader r, std::size_t index, const std::map<std::string, double>& constants);
+// The checks across tables of a loaded scenario; throws ScenarioError (scenario_checks.cpp).
+void cross_check(Scenario& s);
 
 }  // namespace antsm::sil::detail

@@ -18,7 +18,10 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 namespace antsm::sil {
@@ -164,6 +167,7 @@ const char* name_of(TeleopScheme s);
 // (Table 3.4) make the difference: a true Omni twice as heavy as Table 3.3 needs 0.26 of its
 // 0.29 N m on joint 2 to hold itself up.
 struct TeleopSpec {
+  static constexpr const char* kKind = "teleop";
   std::string master;  // [[arm]] names
   std::string slave;
   // The target impedance (6.9), diagonal.
@@ -209,6 +213,7 @@ struct TeleopSpec {
 // T_0m. [network.delay] gives the teleoperation channels T_m0, T_0m; cooperation_delay the
 // slave-side channels T_i0, T_ij. Vectors are world-frame unless stated.
 struct SmmsSpec {
+  static constexpr const char* kKind = "smms";
   std::string master;  // [[arm]] names
   std::string leader;
   std::string follower;
@@ -254,6 +259,18 @@ struct SmmsSpec {
   // model) and unrotated.
   Vec3 placement_joints = Vec3(-0.3, 0.3, -0.8);
 };
+
+// Chapters 4-5: followers synchronising with a virtual leader over the directed graph of
+// [network], all under the law of [controller].
+struct ConsensusSpec {
+  static constexpr const char* kKind = "consensus";
+  LeaderSpec leader;
+  ControllerSpec controller;
+};
+
+// The part of a scenario that only its kind of run reads (the kind table of sil/kinds runs
+// it): [leader] with [controller], [teleop] or [smms].
+using RunSpec = std::variant<ConsensusSpec, TeleopSpec, SmmsSpec>;
 
 struct ThesisReference {
   std::string label;   // what the value is, e.g. "mean tracking error, T = 0.05 s"
@@ -302,17 +319,31 @@ struct Scenario {
   int transition_axis = -1;            // 0, 1, 2: waveform metrics (Appendix D) on x, y or z
   double transition_split_s = 0.0;     // pre/post aberration regions split here (0: none)
   bool plots = true;
-  LeaderSpec leader;
   std::vector<ArmSpec> arms;
   NetworkSpec network;
-  ControllerSpec controller;
-  std::optional<TeleopSpec> teleop;  // chapter 6: [teleop] instead of [leader] and [controller]
-  std::optional<SmmsSpec> smms;      // chapter 7: [smms] instead of [leader] and [controller]
+  RunSpec run;
   std::vector<ThesisReference> references;
   std::vector<CaseSpec> cases;
   ReportSpec report;
   std::vector<std::string> overrides;  // --set assignments applied, for the report
 };
+
+// The kind of run the scenario is ("consensus", "teleop" or "smms").
+const char* kind_name(const Scenario& sc);
+
+// The scenario's kind-specific part; throws std::logic_error if it is of another kind.
+template <typename Spec>
+const Spec& spec_of(const Scenario& sc) {
+  if (const Spec* s = std::get_if<Spec>(&sc.run)) {
+    return *s;
+  }
+  throw std::logic_error(std::string("scenario ") + sc.name + " is a " + kind_name(sc) +
+                         " run, not a " + Spec::kKind + " run");
+}
+template <typename Spec>
+Spec& spec_of(Scenario& sc) {
+  return const_cast<Spec&>(spec_of<Spec>(std::as_const(sc)));
+}
 
 // Reads, overrides and validates a scenario file; throws ScenarioError naming the key.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});

@@ -110,15 +110,15 @@ bool read_operator_run(TableReader& root, Scenario& s,
   }
   root.known({"leader", "controller", "teleop", "smms"});
   if (teleop) {
-    s.teleop = read_teleop(root.table("teleop"));
+    s.run = read_teleop(root.table("teleop"));
   } else {
-    s.smms = read_smms(root.table("smms"), constants);
+    s.run = read_smms(root.table("smms"), constants);
   }
   return true;
 }
 
 std::string check_smms(const Scenario& sc) {
-  const SmmsSpec& s = *sc.smms;
+  const SmmsSpec& s = spec_of<SmmsSpec>(sc);
   if (sc.arms.size() != 3) {
     return "[smms] needs exactly three [[arm]] tables (the master, the leader and the follower); "
            "the file has " +
@@ -155,9 +155,6 @@ std::string check_smms(const Scenario& sc) {
   }
   if (!l->human_force.empty() || !f->human_force.empty()) {
     return "a slave arm has a human_force; expected none (the operator holds the master)";
-  }
-  if (sc.wiring != Wiring::kDirect) {
-    return R"(scenario.wiring = "nodes" is not available for [smms] runs; expected "direct")";
   }
   if (!sc.network.adjacency.empty() || !sc.network.leader_weights.empty()) {
     return "network.adjacency and network.leader_weights describe a consensus graph; an [smms] "

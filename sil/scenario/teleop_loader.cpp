@@ -89,7 +89,7 @@ TeleopSpec read_teleop(TableReader r) {
 }
 
 std::string check_teleop(const Scenario& s) {
-  const TeleopSpec& t = *s.teleop;
+  const TeleopSpec& t = spec_of<TeleopSpec>(s);
   if (s.arms.size() != 2) {
     return "[teleop] needs exactly two [[arm]] tables (the master and the slave); the file has " +
            std::to_string(s.arms.size());
@@ -119,10 +119,6 @@ std::string check_teleop(const Scenario& s) {
   if (!sl->human_force.empty()) {
     return "the slave arm " + t.slave +
            " has a human_force; expected none (the operator holds the master)";
-  }
-  if (s.wiring != Wiring::kDirect) {
-    return "scenario.wiring = \"nodes\" is not available for [teleop] runs yet; expected "
-           "\"direct\"";
   }
   if (!s.network.adjacency.empty() || !s.network.leader_weights.empty()) {
     return "network.adjacency and network.leader_weights describe a consensus graph; a [teleop] "

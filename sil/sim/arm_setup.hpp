@@ -1,6 +1,5 @@
 // What a simulated arm is made of, from its [[arm]] table: the plant's configuration, the joint
-// sensor and the disturbance. Shared by the followers of the consensus runs (follower.hpp) and
-// the master and slave of the teleoperation runs (teleop_simulation.cpp).
+// sensor and the disturbance; the run kinds adjust the plant's (sim_arm.hpp).
 #pragma once
 
 #include "sil/plant/arm_plant.hpp"

@@ -23,7 +23,6 @@
 // plant held, as an operator enables a robot before an experiment.
 #pragma once
 
-#include "firmware/control/agent_state.hpp"
 #include "firmware/node/arm_controller.hpp"
 #include "firmware/node/joint_board.hpp"
 #include "hal/loopback/loopback_bus.hpp"
@@ -180,8 +179,8 @@ class NodeBus {
     }
   }
 
-  // Steps 2-4 of a period at sim time now; law(in) gets the bus's joint state in in.q, in.qd
-  // (in.now = now) and returns the torque.
+  // Steps 2-4 of a period at sim time now; law(s) gets the bus's joint state in s.q, s.qd
+  // (s.now = now) and returns the torque.
   template <typename Law>
   Period period(TimeNs now, Law&& law) {
     Adapter<Law> a{law, now};
@@ -243,19 +242,17 @@ class NodeBus {
   using Board = node::JointBoard<Port, SimJoint>;
   using Arm = node::ArmController<Port, N>;
 
-  struct Torque {
-    JointVector tau;
-  };
   struct Idle {
-    static Torque step(const control::FollowerInput<N>& /*in*/) { return {JointVector::Zero()}; }
+    static JointVector step(const node::JointSample<N>& /*s*/) { return JointVector::Zero(); }
   };
+  // The role sees the sim time of the period (the nodes' clock runs boot_offset() ahead).
   template <typename Law>
   struct Adapter {
     Law& law;
     TimeNs now;
-    Torque step(control::FollowerInput<N> in) {
-      in.now = now;
-      return {law(in)};
+    JointVector step(node::JointSample<N> s) {
+      s.now = now;
+      return law(s);
     }
   };
 
@@ -316,7 +313,7 @@ class NodeBus {
       bus_.advance(t);
       dispatch(t);
       if (!stepped && arm_->feedback_complete()) {
-        tau = arm_->control_step(step, control::FollowerInput<N>{}, t);
+        tau = arm_->control_step(step, t);
         stepped = true;
       }
       if (bus_.idle()) {
@@ -334,7 +331,7 @@ class NodeBus {
       }
     }
     if (!stepped) {  // the feedback did not all arrive: the controller reports it stale
-      tau = arm_->control_step(step, control::FollowerInput<N>{}, deadline);
+      tau = arm_->control_step(step, deadline);
     }
     return tau;
   }

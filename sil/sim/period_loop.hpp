@@ -1,13 +1,14 @@
-// The lockstep loop every SIL run shares (simulation.hpp, teleop_simulation.hpp,
-// smms_simulation.hpp): control period k at t_k = k T, with the packet periods (every
-// network.packet_period_s), the recorded rows (every output.record_period_s) and the metrics
-// window marked; after each period but the last the plants advance over [t_k, t_k + T].
+// The lockstep loop of the engine (simulation.hpp): control period k at t_k = k T, with the
+// packet periods (every network.packet_period_s), the recorded rows (every
+// output.record_period_s) and the metrics window marked; after each period but the last the
+// plants advance over [t_k, t_k + T].
 // progress(fraction) is called about 20 times a second of wall time; the run's timing goes
 // into the result.
 #pragma once
 
 #include "sil/scenario/scenario.hpp"
-#include "sil/sim/simulation.hpp"
+#include "sil/sim/period_tick.hpp"
+#include "sil/sim/run_result.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -16,15 +17,6 @@
 #include <functional>
 
 namespace antsm::sil {
-
-struct PeriodTick {
-  std::uint64_t k = 0;
-  TimeNs now = 0;
-  double t_s = 0.0;
-  bool send = false;       // a packet period
-  bool record = false;     // a time-series row
-  bool in_window = false;  // inside [metrics_from_s, metrics_to_s]
-};
 
 // control(tick) runs period k; advance(tick) moves the plants over [t_k, t_k + T].
 template <typename Control, typename Advance>

@@ -78,23 +78,7 @@ int cmd_check(const std::string& scenario, const std::vector<std::string>& sets)
   std::cout << sc.file << ": ok\n  " << sc.name << ": " << sc.arms.size() << " arm(s), "
             << sc.duration_s << " s at " << 1.0 / sc.control_period_s << " Hz control, "
             << 1.0 / sc.physics_step_s << " Hz physics\n";
-  if (sc.teleop) {
-    std::cout << "  teleoperation (" << antsm::sil::name_of(sc.teleop->scheme) << "): master "
-              << sc.teleop->master << ", slave " << sc.teleop->slave << "\n";
-    return 0;
-  }
-  if (sc.smms) {
-    std::cout << "  single master, cooperating slaves: master " << sc.smms->master << ", leader "
-              << sc.smms->leader << ", follower " << sc.smms->follower << "\n";
-    return 0;
-  }
-  const antsm::sil::Graph g(sc.network.adjacency, sc.network.leader_weights);
-  std::cout << "  graph: leader globally reachable, followers "
-            << (g.report().followers_strongly_connected
-                    ? "strongly"
-                    : (g.report().followers_weakly_connected ? "weakly" : "not"))
-            << " connected, " << (g.report().followers_balanced ? "balanced" : "unbalanced")
-            << "\n";
+  std::cout << "  " << antsm::sil::kind_of(sc).describe(sc) << "\n";
   return 0;
 }
 

@@ -1,5 +1,5 @@
-// Runs one scenario with the simulation its kind needs (Simulation for the consensus runs of
-// chapters 4-5, TeleopSimulation for a [teleop] run of chapter 6) and writes its outputs.
+// Runs one scenario of any kind through the engine (sil/sim/simulation.hpp) and writes its
+// outputs.
 #pragma once
 
 #include "sil/scenario/scenario.hpp"

@@ -51,10 +51,7 @@ struct Tracking {
   double omega;
   std::int64_t start_ns = -1;
   Vec3 last_error = Vec3::Zero();
-  struct Out {
-    Vec3 tau;
-  };
-  Out step(const antsm::control::FollowerInput<3>& in) {
+  Vec3 step(const antsm::node::JointSample<3>& in) {
     if (start_ns < 0) {
       start_ns = in.now;
     }
@@ -64,7 +61,7 @@ struct Tracking {
     Vec3 tau;
     pd.step(in.q, in.qd, q_ref, qd_ref, tau);
     last_error = q_ref - in.q;
-    return {tau};
+    return tau;
   }
 };
 
@@ -148,7 +145,7 @@ int run(const Options& o) {
     if (!stepped && (arm.feedback_complete() || now >= deadline)) {
       const bool enabled = arm.all_enabled();
       const std::uint32_t stale = arm.counters().stale_steps;
-      arm.control_step(law, {}, period_start);
+      arm.control_step(law, period_start);
       stepped = true;
       if (enabled && st.enabled_after_ns < 0) {
         st.enabled_after_ns = now - t0;

@@ -97,9 +97,7 @@ void BM_LoopbackArmBus(benchmark::State& state) {
   antsm::sil::NodeBus<3> bus(c);
   antsm::Vec3 q(0.0, 0.5, -1.0);
   bus.boot(q, nullptr);
-  const auto law = [](const antsm::control::FollowerInput<3>& in) {
-    return antsm::Vec3(-0.1 * in.qd);
-  };
+  const auto law = [](const antsm::node::JointSample<3>& in) { return antsm::Vec3(-0.1 * in.qd); };
   antsm::TimeNs now = 0;
   for (auto _ : state) {
     const auto p = bus.period(now, law);

@@ -24,11 +24,8 @@ struct Joint {
 // A joint-space PD towards a fixed posture: enough to check what reaches the motors.
 struct HoldLaw {
   Vec3 target = Vec3(0.1, -0.2, 0.3);
-  struct Out {
-    Vec3 tau;
-  };
-  Out step(const control::FollowerInput<3>& in) const {
-    return {(0.2 * (target - in.q) - 0.01 * in.qd).cwiseMax(-0.25).cwiseMin(0.25)};
+  Vec3 step(const node::JointSample<3>& s) const {
+    return (0.2 * (target - s.q) - 0.01 * s.qd).cwiseMax(-0.25).cwiseMin(0.25);
   }
 };
 
@@ -91,7 +88,7 @@ class ArmBus : public ::testing::Test {
     }
     deliver(now + 100'000);
     deliver(now + 500'000);
-    const Vec3 tau = arm->control_step(law, control::FollowerInput<3>{}, now + 500'000);
+    const Vec3 tau = arm->control_step(law, now + 500'000);
     deliver(now + 800'000);
     now += kMs;
     return tau;

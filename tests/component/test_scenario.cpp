@@ -160,8 +160,9 @@ TEST_F(ScenarioFile, EstimationTablesAreCheckedAgainstTheArms) {
       "controller.estimator={measurement_variance_rad2=[0.1,0.1,0.1], "
       "process_intensity=[0.01,0.01,0.01,0,0,0], initial_variance=[1,1,1,1,1,1]}";
   const Scenario s = load_scenario(write(ntsm), {est});
-  EXPECT_TRUE(s.controller.estimator.enabled);
-  EXPECT_DOUBLE_EQ(s.controller.estimator.mu, 1e-3);  // the thesis's default
+  const ControllerSpec& c = spec_of<ConsensusSpec>(s).controller;
+  EXPECT_TRUE(c.estimator.enabled);
+  EXPECT_DOUBLE_EQ(c.estimator.mu, 1e-3);  // the thesis's default
   const std::string short_v =
       "controller.estimator={measurement_variance_rad2=[0.1,0.1,0.1], "
       "process_intensity=[0.01,0.01,0.01], initial_variance=[1,1,1,1,1,1]}";
@@ -239,14 +240,13 @@ environment = { constant = [0.02, 0.0, 0.0] }
 
 TEST_F(ScenarioFile, TeleopTablesAreCheckedAgainstTheArms) {
   const Scenario s = load_scenario(write(kTeleop));
-  ASSERT_TRUE(s.teleop.has_value());
-  EXPECT_EQ(s.teleop->master, "M");
-  EXPECT_EQ(s.teleop->scheme, TeleopScheme::kAntsm);
+  EXPECT_STREQ(kind_name(s), "teleop");
+  EXPECT_EQ(spec_of<TeleopSpec>(s).master, "M");
+  EXPECT_EQ(spec_of<TeleopSpec>(s).scheme, TeleopScheme::kAntsm);
+  EXPECT_THROW((void)spec_of<SmmsSpec>(s), std::logic_error);
   EXPECT_NE(error(kTeleop, {"teleop.slave=\"M\""}).find("must name the two different [[arm]]"),
             std::string::npos);
   EXPECT_NE(error(kTeleop, {"teleop.master=\"X\""}).find("teleop.master = \"X\""),
-            std::string::npos);
-  EXPECT_NE(error(kTeleop, {"scenario.wiring=\"nodes\""}).find("expected \"direct\""),
             std::string::npos);
   EXPECT_NE(error(kTeleop, {"teleop.scheme=\"p_like\""}).find("needs its gains kp and kd"),
             std::string::npos);

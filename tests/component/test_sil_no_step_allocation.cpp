@@ -3,8 +3,6 @@
 // make none (what remains is the set-up of the results at the end of the run).
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/simulation.hpp"
-#include "sil/sim/smms_simulation.hpp"
-#include "sil/sim/teleop_simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -46,12 +44,11 @@ void operator delete[](void* p, std::size_t) noexcept {
 namespace antsm::sil {
 namespace {
 
-template <typename Sim = Simulation>
 long allocations_of_a_run(const std::string& scenario, double seconds) {
   const std::string file =
       (std::filesystem::path(ANTSM_SOURCE_DIR) / "sil" / "scenarios" / (scenario + ".toml"))
           .string();
-  Sim sim(load_scenario(
+  Simulation sim(load_scenario(
       file, {"scenario.duration_s=" + std::to_string(seconds), "output.metrics_from_s=0.5"}));
   const long before = g_allocations.load();
   sim.run();
@@ -71,10 +68,8 @@ TEST(SilSteps, AllocateNothingPerControlPeriod) {
 TEST(SilSteps, TeleoperationAndCooperationRunsAllocateNothingPerControlPeriod) {
   // Chapter 6 (master and slave over 0.3 s channels) and chapter 7 (master, leader and
   // follower with the object, the allocation and the estimator).
-  EXPECT_EQ(allocations_of_a_run<TeleopSimulation>("ch6-bilateral", 1.0),
-            allocations_of_a_run<TeleopSimulation>("ch6-bilateral", 3.0));
-  EXPECT_EQ(allocations_of_a_run<SmmsSimulation>("ch7-smms", 1.0),
-            allocations_of_a_run<SmmsSimulation>("ch7-smms", 3.0));
+  EXPECT_EQ(allocations_of_a_run("ch6-bilateral", 1.0), allocations_of_a_run("ch6-bilateral", 3.0));
+  EXPECT_EQ(allocations_of_a_run("ch7-smms", 1.0), allocations_of_a_run("ch7-smms", 3.0));
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
-// The chapter-7 report (sil/report/smms_report.hpp): the "smms.*" summary keys, their hooks in
-// the run report, and the allocation table with the thesis's numbers for the two
-// distributions of §7.3.
+// The chapter-7 report (sil/kinds/smms/smms_kind.cpp, smms_report.cpp): the "smms.*" summary
+// keys, their hooks in the run report, and the allocation table with the thesis's numbers for
+// the two distributions of §7.3.
 #include "sil/report/run_report.hpp"
-#include "sil/report/smms_report.hpp"
 #include "sil/scenario/scenario.hpp"
+#include "sil/sim/run_kind.hpp"
 #include "sil/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
@@ -71,20 +71,37 @@ Scenario scenario(double zeta0, double zeta1) {
   sc.description = std::string("Two slaves hold one object.");
   sc.thesis_section = std::string("§7.3");
   sc.overrides = {"smms.h0=5"};
-  sc.smms = SmmsSpec{};
-  sc.smms->master = std::string("M");
-  sc.smms->leader = std::string("L");
-  sc.smms->follower = std::string("F");
-  sc.smms->zeta = {zeta0, zeta1};
-  sc.smms->lambda = {zeta0, zeta1};
+  SmmsSpec s;
+  s.master = std::string("M");
+  s.leader = std::string("L");
+  s.follower = std::string("F");
+  s.zeta = {zeta0, zeta1};
+  s.lambda = {zeta0, zeta1};
+  sc.run = s;
   return sc;
 }
 
 RunResult run() {
   RunResult r;
   r.simulated_s = 10.0;
-  r.smms = synthetic();
+  r.detail = synthetic();
   return r;
+}
+
+const RunKind& smms() {
+  return *find_kind("smms");
+}
+
+std::map<std::string, double> values_of(const SmmsResult& s) {
+  RunResult r;
+  r.detail = s;
+  std::map<std::string, double> v;
+  smms().add_values(r, v);
+  return v;
+}
+
+std::string page(const Scenario& sc, const RunResult& r, bool plots) {
+  return smms().report(sc, r, plots);
 }
 
 bool has(const std::string& text, const std::string& what) {
@@ -92,8 +109,7 @@ bool has(const std::string& text, const std::string& what) {
 }
 
 TEST(SmmsReport, ValuesCarryEveryKeyWithItsValue) {
-  std::map<std::string, double> v;
-  add_smms_values(v, synthetic());
+  const std::map<std::string, double> v = values_of(synthetic());
   // 5 wrenches x 6 + 10 vectors x 3 + 10 scalars + 9 statistics x 5 + 2 maxima over the axes.
   EXPECT_EQ(v.size(), 117U);
   EXPECT_TRUE(std::all_of(v.begin(), v.end(),
@@ -148,10 +164,12 @@ TEST(SmmsReport, RunReportHooksUseTheSmmsParts) {
 }
 
 TEST(SmmsReport, EqualDistributionShowsTheThesisHalves) {
-  const std::string md = smms_report_markdown(scenario(0.5, 0.5), run(), false);
+  const std::string md = page(scenario(0.5, 0.5), run(), false);
   EXPECT_TRUE(has(md,
                   "# smms-test (single master, two cooperating slaves)\n\nTwo slaves hold "
-                  "one object.\n\nThesis: §7.3. Scenario file: ``, seed 1. `smms.h0=5`\n"));
+                  "one object.\n\nThesis: §7.3. Scenario file: ``, seed 1. Overrides: "
+                  "`smms.h0=5`\n"))
+      << md;
   EXPECT_TRUE(has(md, "## Wrench allocation (Figs. 7.11-7.13)"));
   EXPECT_TRUE(has(md, "thesis leader | thesis follower | thesis object |"));
   // The f_z row: ours, then the thesis's 2.2 / 2.2 N and about 4.4 N on the object.
@@ -168,7 +186,7 @@ TEST(SmmsReport, EqualDistributionShowsTheThesisHalves) {
 }
 
 TEST(SmmsReport, UnequalDistributionShowsTheThesisSplit) {
-  const std::string md = smms_report_markdown(scenario(0.3, 0.7), run(), true);
+  const std::string md = page(scenario(0.3, 0.7), run(), true);
   EXPECT_TRUE(has(md, "| 2.210 | 2.200 | 4.410 | -1.232 | -2.864 | - |")) << md;
   EXPECT_TRUE(has(md, "0.016 |"));
   EXPECT_FALSE(has(md, "| 2.2 | 2.2 |"));
@@ -177,7 +195,7 @@ TEST(SmmsReport, UnequalDistributionShowsTheThesisSplit) {
 }
 
 TEST(SmmsReport, OtherDistributionHasNoThesisColumn) {
-  const std::string md = smms_report_markdown(scenario(0.4, 0.6), run(), false);
+  const std::string md = page(scenario(0.4, 0.6), run(), false);
   EXPECT_FALSE(has(md, "thesis leader"));
   EXPECT_FALSE(has(md, "-1.232"));
   EXPECT_TRUE(has(md, "| fz (N) | 2.210 | 2.200 | 4.410 |\n"));
@@ -185,25 +203,22 @@ TEST(SmmsReport, OtherDistributionHasNoThesisColumn) {
 
 TEST(SmmsReport, LiftedSlaveLimitIsReportedAsADeviation) {
   Scenario sc = scenario(0.5, 0.5);
-  EXPECT_FALSE(has(smms_report_markdown(sc, run(), false), "Deviation from Table 3.4"));
-  sc.smms->slave_torque_limit_nm = 0.5;
-  EXPECT_TRUE(has(smms_report_markdown(sc, run(), false), "Deviation from Table 3.4"));
+  EXPECT_FALSE(has(page(sc, run(), false), "Deviation from Table 3.4"));
+  std::get<SmmsSpec>(sc.run).slave_torque_limit_nm = 0.5;
+  EXPECT_TRUE(has(page(sc, run(), false), "Deviation from Table 3.4"));
 }
 
 TEST(SmmsReport, EmptyResultDoesNotCrash) {
   Scenario sc;
   sc.name = std::string("empty");
-  sc.smms = SmmsSpec{};
+  sc.run = SmmsSpec{};
   RunResult r;
-  r.smms = SmmsResult{};
+  r.detail = SmmsResult{};
   const std::string md = report_markdown(sc, r, true);
   EXPECT_TRUE(has(md, "# empty"));
   EXPECT_TRUE(has(md, "## Torques"));
-  std::map<std::string, double> v;
-  add_smms_values(v, *r.smms);
-  EXPECT_DOUBLE_EQ(v.at("smms.internal_force_max.max"), 0.0);
-  sc.smms.reset();  // a result without its spec: the defaults are described
-  EXPECT_TRUE(has(smms_report_markdown(sc, r, false), "## Wrench allocation"));
+  EXPECT_DOUBLE_EQ(values_of(SmmsResult{}).at("smms.internal_force_max.max"), 0.0);
+  EXPECT_TRUE(has(md, "## Wrench allocation"));
 }
 
 }  // namespace

@@ -1,12 +1,12 @@
-// The chapter-7 SIL (sil/sim/smms_simulation.hpp, smms_stations.hpp) and its [smms] table:
+// The chapter-7 SIL (sil/kinds/smms) and its [smms] table:
 // loader errors that name the key, the slaves' placement, the static hold before the master is
 // heard from, a bit-for-bit repeatable run, and the payload physics of the plant.
 #include "firmware/model/phantom_omni.hpp"
+#include "sil/kinds/smms/smms_setup.hpp"
 #include "sil/plant/arm_plant.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/scenario/toml_reader.hpp"
-#include "sil/sim/smms_simulation.hpp"
-#include "sil/sim/smms_stations.hpp"
+#include "sil/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,6 +17,9 @@
 
 namespace antsm::sil {
 namespace {
+
+namespace cs = control::smms;
+constexpr int kSmmsSlaves = cs::kCooperatingSlaves;
 
 const char* const kTrio = R"toml(
 [scenario]
@@ -97,8 +100,7 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
 
 TEST(SmmsScenario, TableLoadsWithTheThesisDefaults) {
   const Scenario sc = trio();
-  ASSERT_TRUE(sc.smms.has_value());
-  const SmmsSpec& s = *sc.smms;
+  const SmmsSpec& s = spec_of<SmmsSpec>(sc);
   EXPECT_EQ(s.leader, "L");
   EXPECT_EQ(s.rate_gain, Vec3(15.0, 15.0, 21.0));  // M_r of §7.3
   EXPECT_DOUBLE_EQ(s.object_mass_kg, 0.45);
@@ -120,22 +122,20 @@ TEST(SmmsScenario, ErrorsNameTheKeyTheValueAndTheExpectation) {
             std::string::npos);
   EXPECT_NE(load_error(kTrio, {"arm.1.human_force=[\"0\", \"0\", \"0\"]"}).find("slave arm"),
             std::string::npos);
-  EXPECT_NE(load_error(kTrio, {"scenario.wiring=\"nodes\""}).find("expected \"direct\""),
-            std::string::npos);
   EXPECT_NE(load_error(std::string(kTrio) + "\n[teleop]\nmaster = \"M\"\n").find("only one"),
             std::string::npos);
   EXPECT_NE(load_error(kTrio, {"smms.object.mass_kg=-1"}).find("smms.object.mass_kg"),
             std::string::npos);
 }
 
-TEST(SmmsStations, SlavesArePlacedOnTheirGraspsOfTheObjectAtTheMastersPose) {
+TEST(SmmsSetup, SlavesArePlacedOnTheirGraspsOfTheObjectAtTheMastersPose) {
   const Scenario sc = trio();
-  const SmmsGeometry g = SmmsGeometry::from(sc);
+  const cs::Cooperation g = cooperation_of(sc);
   // With the master's joint angles at the placement pose, each slave's end effector is at its
   // grasp point (7.16) of the object at the master's pose (Remark 7.2: x_O = x_m).
   const model::PhantomOmni omni;
   cs::TaskMotion master;
-  master.pose = omni.forward_kinematics(sc.smms->placement_joints).stacked();
+  master.pose = omni.forward_kinematics(spec_of<SmmsSpec>(sc).placement_joints).stacked();
   for (int i = 0; i < kSmmsSlaves; ++i) {
     cs::TaskMotion local;
     local.pose = master.pose;
@@ -147,30 +147,32 @@ TEST(SmmsStations, SlavesArePlacedOnTheirGraspsOfTheObjectAtTheMastersPose) {
   // The offsets of the scenario are world axes at that pose: 2 cm apart along y.
   EXPECT_LT((g.bases[1].origin_m - g.bases[0].origin_m - Vec3(0.0, 0.02, 0.0)).norm(), 1e-12);
   EXPECT_DOUBLE_EQ(g.payload(0), 0.225);
-  EXPECT_EQ(g.slave_torque_max, Vec3::Constant(1.5));
+  EXPECT_EQ(slave_torque_max(spec_of<SmmsSpec>(sc)), Vec3::Constant(1.5));
 }
 
-TEST(SmmsStations, TheLeaderHoldsTheObjectUntilTheMasterIsHeardFrom) {
+TEST(SmmsSetup, TheLeaderHoldsTheObjectUntilTheMasterIsHeardFrom) {
   const Scenario sc = trio();
-  const SmmsGeometry g = SmmsGeometry::from(sc);
-  SmmsLeader leader(sc, sc.arms[1], 1, g);
-  const HoldLastReceiver<SmmsMasterPacket> nothing;
-  leader.control(0, nothing, Vec6::Zero());
+  const cs::Cooperation g = cooperation_of(sc);
+  SmmsLeaderRole leader = make_leader_role(sc, sc.arms[1], g);
+  const Vec3 q0(-0.3, 0.3, -0.8);
+  leader.step(node::JointSample<3>{0, q0, Vec3::Zero()});
   ASSERT_TRUE(leader.has_target());
+  cs::TaskMotion local;
+  local.pose = model::PhantomOmni{}.forward_kinematics(q0).stacked();
   const cs::TaskMotion held =
-      cs::object_motion_from_arm<kSmmsSlaves>(g.grasp, 0, leader.arm().true_motion());
+      cs::object_motion_from_arm<kSmmsSlaves>(g.grasp, 0, g.bases[0].to_world(local));
   EXPECT_LT((leader.object_target().position() - held.position()).norm(), 1e-12);
   EXPECT_EQ(leader.object_target().twist, Vec6::Zero());
   // The allocation already carries the weight: m_O g split equally, and it is forwarded.
   EXPECT_NEAR(leader.allocation().wrench[0](2), 0.5 * 0.45 * 9.81, 1e-9);
   EXPECT_TRUE(leader.forward().target_valid);
   EXPECT_NEAR(leader.forward().wrench(2), 0.5 * 0.45 * 9.81, 1e-9);
-  EXPECT_TRUE(leader.wrench_packet().valid);
+  EXPECT_TRUE(leader.wrench_message().wrench.valid);
 }
 
 TEST(SmmsSimulation, RunsAreRepeatableBitForBitAndHoldTheObject) {
-  SmmsSimulation a(trio());
-  SmmsSimulation b(trio());
+  Simulation a(trio());
+  Simulation b(trio());
   a.run();
   b.run();
   ASSERT_EQ(a.timeseries().row_count(), b.timeseries().row_count());
@@ -180,18 +182,35 @@ TEST(SmmsSimulation, RunsAreRepeatableBitForBitAndHoldTheObject) {
     }
   }
   const RunResult& r = a.result();
-  ASSERT_TRUE(r.smms.has_value());
+  const SmmsResult& smms = result_of<SmmsResult>(r);
   for (const auto& agent : r.agents) {
     EXPECT_FALSE(agent.diverged) << agent.name;
     EXPECT_EQ(agent.rejected_steps, 0U) << agent.name;
   }
   // Starting on the grasp at the master's pose, the object stays within a few mm of it.
-  EXPECT_LT(r.smms->object_position_error.max, 5e-3);
-  EXPECT_GT(r.smms->object_position_error.n, 3000U);
+  EXPECT_LT(smms.object_position_error.max, 5e-3);
+  EXPECT_GT(smms.object_position_error.n, 3000U);
   ASSERT_EQ(r.links.size(), 3U);
   EXPECT_EQ(r.links[2].stats.sent, 2001U);  // leader to follower, every 1 ms
   EXPECT_LE(r.links[2].stats.delay_max_s, 0.011 + 1e-9);
-  EXPECT_NEAR(r.smms->object_wrench_mean.z(), 0.45 * 9.81, 0.02);
+  EXPECT_NEAR(smms.object_wrench_mean.z(), 0.45 * 9.81, 0.02);
+}
+
+TEST(SmmsSimulation, TheThreeSitesRunInsideTheirCanNodes) {
+  // wiring = "nodes": every Omni behind its joint boards; the slaves' boards rated for the
+  // lifted 1.5 N m drive limit (0x6076), so no command is cut at Table 3.4's limits.
+  Simulation sim(trio({"scenario.wiring=\"nodes\""}));
+  sim.run();
+  for (const AgentResult& a : sim.result().agents) {
+    ASSERT_TRUE(a.bus.has_value()) << a.name;
+    EXPECT_EQ(a.bus->fault, node::ArmFault::kNone) << a.name;
+    EXPECT_EQ(a.bus->stale_steps, 0U) << a.name;
+    EXPECT_FALSE(a.diverged) << a.name;
+  }
+  for (const LinkResult& l : sim.result().links) {
+    EXPECT_EQ(l.rejected, 0U);
+  }
+  EXPECT_LT(result_of<SmmsResult>(sim.result()).object_position_error.max, 5e-3);
 }
 
 TEST(ArmPlantPayload, AHeldPayloadAddsItsWeightAndItsInertia) {

@@ -1,8 +1,8 @@
-// The chapter-6 SIL (sil/sim/teleop_simulation.hpp): what each scheme puts on the network, a
-// bit-for-bit repeatable run, and the environment estimate reaching the master.
+// The chapter-6 SIL (sil/kinds/teleop): what each scheme puts on the network, a bit-for-bit
+// repeatable run, and the environment estimate reaching the master.
+#include "sil/kinds/teleop/teleop_sites.hpp"
 #include "sil/scenario/scenario.hpp"
-#include "sil/sim/teleop_simulation.hpp"
-#include "sil/sim/teleop_stations.hpp"
+#include "sil/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -70,15 +70,15 @@ Scenario pair(const std::vector<std::string>& sets = {}) {
   return s;
 }
 
-TEST(TeleopStations, OnlyTheNtsmBaselineSendsTheForceItself) {
+TEST(TeleopSites, OnlyTheNtsmBaselineSendsTheForceItself) {
   // Table 6.1: ours transmits the estimated parameters (non-power signals), NTSM the measured
   // force, P-like positions only.
   for (const char* scheme : {"antsm", "ntsm", "p_like"}) {
     const Scenario sc = pair({std::string("teleop.scheme=\"") + scheme + "\""});
-    SlaveStation slave(sc, sc.arms[1], 1);
-    const HoldLastReceiver<MasterPacket> nothing;
-    slave.control(0, nothing);
-    const SlavePacket p = slave.packet();
+    TeleopSlaveSite slave(sc, sc.arms[1]);
+    slave.set_environment_force(Vec3(0.025, 0.04, 0.03));
+    slave.step(node::JointSample<3>{0, Vec3(0.1, 0.5, -1.0), Vec3::Zero()});
+    const protocol::TeleopSlaveMessage& p = slave.message();
     const std::string s(scheme);
     EXPECT_EQ(p.environment.valid, s == "antsm") << s;
     if (s == "ntsm") {
@@ -91,8 +91,8 @@ TEST(TeleopStations, OnlyTheNtsmBaselineSendsTheForceItself) {
 }
 
 TEST(TeleopSimulation, RunsAreRepeatableBitForBit) {
-  TeleopSimulation a(pair());
-  TeleopSimulation b(pair());
+  Simulation a(pair());
+  Simulation b(pair());
   a.run();
   b.run();
   ASSERT_EQ(a.timeseries().row_count(), b.timeseries().row_count());
@@ -108,9 +108,9 @@ TEST(TeleopSimulation, TheMasterLearnsTheSlavesEnvironment) {
   // H(0)^-1 = I / h0: for a static contact force f its constant terms reach f t / (1/h0 + t),
   // a bias of ||f|| / (1 + h0 t) that the master's prediction (6.8) inherits (the state terms
   // nearly vanish once the slave tracks the master). h0 = 10, t = 10 s: 0.55 mN of 56 mN.
-  TeleopSimulation sim(pair({"scenario.duration_s=10", "output.metrics_from_s=5"}));
+  Simulation sim(pair({"scenario.duration_s=10", "output.metrics_from_s=5"}));
   sim.run();
-  const TeleopResult& t = *sim.result().teleop;
+  const TeleopResult& t = result_of<TeleopResult>(sim.result());
   const Vec3 f(0.025, 0.04, 0.03);
   const double bias = f.norm() / (1.0 + 10.0 * 10.0);
   EXPECT_TRUE(t.force_channel);
@@ -131,11 +131,33 @@ TEST(TeleopSimulation, TheMasterLearnsTheSlavesEnvironment) {
 }
 
 TEST(TeleopSimulation, PLikeHasNoForceChannel) {
-  TeleopSimulation sim(pair({"teleop.scheme=\"p_like\""}));
+  Simulation sim(pair({"teleop.scheme=\"p_like\""}));
   sim.run();
-  EXPECT_FALSE(sim.result().teleop->force_channel);
-  EXPECT_EQ(sim.result().teleop->force_error.n, 0U);
-  EXPECT_EQ(sim.result().teleop->master_error.n, 0U);  // no impedance reference
+  const TeleopResult& t = result_of<TeleopResult>(sim.result());
+  EXPECT_FALSE(t.force_channel);
+  EXPECT_EQ(t.force_error.n, 0U);
+  EXPECT_EQ(t.master_error.n, 0U);  // no impedance reference
+}
+
+TEST(TeleopSimulation, BothSitesRunInsideTheirCanNodes) {
+  // wiring = "nodes": each Omni's three joint boards and its arm controller on the arm's bus;
+  // the encoded packets cross the network between the two arm controllers.
+  Simulation sim(pair({"scenario.wiring=\"nodes\""}));
+  sim.run();
+  for (const AgentResult& a : sim.result().agents) {
+    ASSERT_TRUE(a.bus.has_value()) << a.name;
+    EXPECT_EQ(a.bus->fault, node::ArmFault::kNone) << a.name;
+    EXPECT_EQ(a.bus->stale_steps, 0U) << a.name;
+    // 2 s at 1 kHz: SYNC, three feedback PDOs and the command PDO per period, heartbeats.
+    EXPECT_GE(a.bus->frames, 5U * 2000U) << a.name;
+    EXPECT_GT(a.bus->load, 0.1) << a.name;
+    EXPECT_LT(a.bus->load, 0.7) << a.name;
+  }
+  for (const LinkResult& l : sim.result().links) {
+    EXPECT_EQ(l.rejected, 0U);
+    EXPECT_EQ(l.stats.sent, 2001U);
+  }
+  EXPECT_TRUE(result_of<TeleopResult>(sim.result()).force_channel);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The UDP agent link on this host's loopback interface: agent packets arrive byte for byte,
 // nothing blocks, oversize datagrams are refused on both ends, and bad endpoints give errors
 // that name them.
+#include "firmware/protocol/agent_messages.hpp"
 #include "firmware/protocol/agent_packet.hpp"
 #include "hal/udp/udp_link.hpp"
 
@@ -58,23 +59,24 @@ TEST(UdpLink, AgentPacketArrivesByteForByte) {
   ASSERT_NE(tx, nullptr);
   Datagram d;
   EXPECT_FALSE(rx->receive(d));  // empty: returns at once
-  protocol::AgentPacket p;
-  p.sender = 3;
-  p.sequence = 41;
-  p.sent = 123'456'789;
-  p.state.energy_index = 0.25;
+  protocol::StateMessage m;
+  m.state.energy_index = 0.25;
   std::array<std::uint8_t, protocol::kAgentPacketMaxBytes> buf{};
-  const std::size_t n = protocol::encode_agent_packet(p, buf);
+  const std::size_t n = protocol::encode_agent_message(
+      protocol::AgentHeader{protocol::AgentMessageType::kState, 3, 41, 123'456'789}, m, buf);
   ASSERT_EQ(tx->send(std::span<const std::uint8_t>(buf.data(), n)), LinkSendResult::kQueued);
   ASSERT_TRUE(receive_within(*rx, d));
   ASSERT_EQ(d.size, n);
   EXPECT_TRUE(
       std::equal(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n), d.bytes.begin()));
   EXPECT_GT(d.timestamp_ns, 0);
-  const auto decoded =
-      protocol::decode_agent_packet(std::span<const std::uint8_t>(d.bytes.data(), d.size));
-  EXPECT_EQ(decoded.error, protocol::PacketError::kNone);
-  EXPECT_EQ(decoded.packet.sequence, 41U);
+  protocol::AgentHeader h;
+  protocol::StateMessage got;
+  EXPECT_EQ(
+      protocol::decode_agent_message(std::span<const std::uint8_t>(d.bytes.data(), d.size), h, got),
+      protocol::PacketError::kNone);
+  EXPECT_EQ(h.sequence, 41U);
+  EXPECT_EQ(got.state.energy_index, 0.25);
   EXPECT_EQ(rx->counters().received, 1U);
 }
 

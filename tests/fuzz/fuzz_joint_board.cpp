@@ -59,10 +59,7 @@ struct Joint {
 
 struct Law {
   Vec3 tau = Vec3::Zero();
-  struct Out {
-    Vec3 tau;
-  };
-  Out step(const control::FollowerInput<3>& /*in*/) const { return {tau}; }
+  Vec3 step(const node::JointSample<3>& /*s*/) const { return tau; }
 };
 
 constexpr std::size_t kJoints = 3;
@@ -94,7 +91,6 @@ struct Rig {
   std::array<float, kJoints> last_torque{};  // each motor's torque at the last check
   std::array<JointBoardCounters, kJoints> seen{};
   std::array<TimeNs, kJoints> last_activity{};  // of the master, as each board saw it
-  const control::FollowerInput<3> input{};      // built once: its Eigen initialisers are slow
   const Tolerated& tolerate = tolerated();
 
   static JointBoardDefaults defaults(std::uint8_t slot) {
@@ -153,7 +149,7 @@ struct Rig {
 
   void control_step() {
     const bool faulted = arm.fault() != ArmFault::kNone;
-    const Vec3 tau = arm.control_step(law, input, now + kMs / 2);
+    const Vec3 tau = arm.control_step(law, now + kMs / 2);
     FUZZ_CHECK(tau.allFinite(), "control step torque not finite");
     if (!tau.isZero(0.0)) {
       FUZZ_CHECK(!faulted && arm.fault() == ArmFault::kNone && arm.all_enabled(),

@@ -1,5 +1,5 @@
 // Chapter 6 claims (§6.3, Table 6.2, Figs. 6.2 and 6.7) on sil/scenarios/ch6-bilateral.toml.
-#include "sil/sim/teleop_simulation.hpp"
+#include "sil/sim/simulation.hpp"
 #include "tests/scenarios/spec_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -24,7 +24,7 @@ TeleopResult run_teleop(const std::string& case_name) {
       antsm::sil::load_scenario(antsm::spec::bundled("ch6-bilateral"));
   for (const auto& c : base.cases) {
     if (c.name == case_name) {
-      antsm::sil::TeleopSimulation sim(
+      antsm::sil::Simulation sim(
           antsm::sil::load_scenario(antsm::spec::bundled("ch6-bilateral"), c.sets));
       sim.run();
       antsm::sil::write_run_outputs(
@@ -33,7 +33,7 @@ TeleopResult run_teleop(const std::string& case_name) {
       for (const auto& a : sim.result().agents) {
         REQUIRE_FALSE(a.diverged);
       }
-      done[case_name] = *sim.result().teleop;
+      done[case_name] = antsm::sil::result_of<TeleopResult>(sim.result());
       return done[case_name];
     }
   }

@@ -14,7 +14,8 @@
 
 namespace antsm::hal {
 
-// Larger than the largest agent packet (protocol::kAgentPacketMaxBytes = 432).
+// Larger than the largest agent packet (protocol::kAgentPacketMaxBytes = 377; checked in
+// firmware/protocol/instantiations.cpp).
 inline constexpr std::size_t kMaxDatagramBytes = 512;
 
 struct Datagram {

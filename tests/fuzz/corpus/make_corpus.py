@@ -74,17 +74,23 @@ def sdo_server():
 
 
 def agent_packets():
-    def packet(force, seq=7, sender=2):
-        length = 440 if force else 224
-        body = struct.pack("<2sBBBBHIq", b"AN", 1, 1 if force else 0, sender, 0, length, seq,
-                           123_456_789)
-        values = [0.1 * k for k in range(21)] + [0.85, 2.5, 0.3, 7.0]
-        values += [0.01 * k for k in range(27)] if force else []
-        body += struct.pack("<%dd" % len(values), *values)
+    # Version 2: one header, a body per message type (firmware/protocol/agent_messages.hpp).
+    layouts = {1: "d" * 25, 2: "d" * 28, 3: "d" * 15 + "qb" + "d" * 6, 4: "d" * 19,
+               5: "d" * 30 + "qb", 6: "d" * 44 + "b"}
+
+    def packet(kind, seq=7, sender=2):
+        fmt = "<" + layouts[kind]
+        length = 24 + struct.calcsize(fmt)
+        values = [0.01 * k if c == "d" else (123 if c == "q" else 1)
+                  for k, c in enumerate(layouts[kind])]
+        body = struct.pack("<2sBBBBHIq", b"AN", 2, kind, sender, 0, length, seq, 123_456_789)
+        body += struct.pack(fmt, *values)
         return body + struct.pack("<I", zlib.crc32(body))
-    write("fuzz_agent_packet", "state", b"\x00" + packet(False))
-    write("fuzz_agent_packet", "state_force", b"\x00" + packet(True, seq=0xFFFFFFF0))
-    write("fuzz_agent_packet", "repair_nan", b"\x03" + packet(False)[:20] + b"\xff" * 8 * 25)
+    names = {1: "state", 2: "teleop_master", 3: "teleop_slave", 4: "smms_motion",
+             5: "smms_wrench", 6: "smms_forward"}
+    for kind, name in names.items():
+        write("fuzz_agent_packet", name, b"\x00" + packet(kind, seq=0xFFFFFFF0 + kind))
+    write("fuzz_agent_packet", "repair_nan", b"\x03" + packet(1)[:20] + b"\xff" * 8 * 25)
     write("fuzz_agent_packet", "sequence", b"\x00" + struct.pack(
         "<8I", 1, 2, 2, 0x80000001, 0x80000002, 0, 0xFFFFFFFF, 3))
 

@@ -1,31 +1,18 @@
-#include "sil/report/teleop_report.hpp"
+// The teleoperation kind (chapter 6): its run (teleop_run.hpp), its summary keys "teleop.*",
+// its report page with the Table 6.2 row and the force prediction of Fig. 6.7, and its plots.
+#include "sil/kinds/teleop/teleop_kind.hpp"
 
+#include "sil/kinds/teleop/teleop_run.hpp"
 #include "sil/report/plotter.hpp"
-#include "sil/report/run_report.hpp"
+#include "sil/report/report_format.hpp"
 
 #include <array>
 #include <cmath>
-#include <iomanip>
 #include <sstream>
 
 namespace antsm::sil {
 
 namespace {
-
-std::string sci(double v, int digits = 3) {
-  if (!std::isfinite(v)) {
-    return std::isnan(v) ? "n/a" : (v > 0 ? "inf" : "-inf");
-  }
-  std::ostringstream s;
-  s << std::scientific << std::setprecision(digits) << v;
-  return s.str();
-}
-
-std::string fixed(double v, int digits = 3) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
 
 std::string mm(double v_m) {
   return fixed(1e3 * v_m, 3);
@@ -43,8 +30,8 @@ const char* scheme_label(const std::string& scheme) {
   return "baseline P-like [88]: joint-space, passivity based, positions only";
 }
 
-void write_setup(std::ostringstream& m, const Scenario& sc, const TeleopResult& t) {
-  const TeleopSpec& s = *sc.teleop;
+void write_setup(std::ostream& m, const Scenario& sc, const TeleopResult& t) {
+  const TeleopSpec& s = spec_of<TeleopSpec>(sc);
   m << "## Set-up\n\n"
     << "- Scheme: " << scheme_label(t.scheme) << ".\n"
     << "- Master " << t.master << ", slave " << t.slave << " (Phantom Omni); delays T1 (master"
@@ -57,13 +44,12 @@ void write_setup(std::ostringstream& m, const Scenario& sc, const TeleopResult& 
       << (s.slave_feedback == control::FeedbackType::kNoSelfDelay ? "without self-delay"
                                                                   : "mixed (6.13)")
       << ".\n"
-      << "- Impedance (6.9): M_r = diag[" << s.inertia.transpose() << "], C_r = diag["
-      << s.damping.transpose() << "], K_r = diag[" << s.stiffness.transpose() << "], g_r = ["
-      << s.bias.transpose() << "], k_sc1 = " << s.human_scale << ", k_sc2 = " << s.environment_scale
-      << ".\n";
+      << "- Impedance (6.9): M_r = diag" << vec(s.inertia) << ", C_r = diag" << vec(s.damping)
+      << ", K_r = diag" << vec(s.stiffness) << ", g_r = " << vec(s.bias)
+      << ", k_sc1 = " << s.human_scale << ", k_sc2 = " << s.environment_scale << ".\n";
   } else {
-    m << "- P-like gains: K_p = [" << s.kp.transpose() << "] N m/rad, K_d = [" << s.kd.transpose()
-      << "] N m s/rad.\n";
+    m << "- P-like gains: K_p = " << vec(s.kp) << " N m/rad, K_d = " << vec(s.kd)
+      << " N m s/rad.\n";
   }
   const auto& c = t.condition;
   m << "- Condition (6.21) with B_v = " << s.velocity_bound << " m/s, T_bar = " << s.nominal_delay_s
@@ -76,8 +62,7 @@ void write_setup(std::ostringstream& m, const Scenario& sc, const TeleopResult& 
     << " m against the phase shift T_bar B_v = " << sci(c.phase_shift_error) << " m.\n\n";
 }
 
-void write_results(std::ostringstream& m, const Scenario& sc, const RunResult& r,
-                   const TeleopResult& t) {
+void write_errors(std::ostream& m, const Scenario& sc, const RunResult& r, const TeleopResult& t) {
   m << "## Steady-state errors over [" << sc.metrics_from_s << ", " << sc.metrics_to_s
     << "] s (Table 6.2 layout, x 10^-3 m)\n\n"
     << "The components of x_s(t) - x_m(t), true positions at the same instant, pooled over x, "
@@ -97,15 +82,18 @@ void write_results(std::ostringstream& m, const Scenario& sc, const RunResult& r
     << mm(t.error_rms_axis(0)) << ", " << mm(t.error_rms_axis(1)) << ", " << mm(t.error_rms_axis(2))
     << "] x 10^-3 m. ||x_s - x_m|| converged (2 % of its start) at "
     << fixed(r.agents[1].convergence_s, 2) << " s.\n\n";
+}
+
+void write_force_and_torques(std::ostream& m, const RunResult& r, const TeleopResult& t) {
   m << "## Force feedback on the master (Fig. 6.7)\n\n";
   if (t.force_channel) {
     m << "||f_e fed to (6.9) - f_e at the slave|| over the window: mean " << sci(t.force_error.mean)
       << " N, max " << sci(t.force_error.max) << " N (n = " << t.force_error.n
-      << "). At the end: true [" << t.force_true_final.transpose() << "] N, on the master ["
-      << t.force_master_final.transpose() << "] N";
+      << "). At the end: true " << vec(t.force_true_final, 4) << " N, on the master "
+      << vec(t.force_master_final, 4) << " N";
     if (t.scheme == "antsm") {
-      m << "; the estimated constants c_k of Theta_hat_e ["
-        << t.environment_constant_final.transpose() << "] N";
+      m << "; the estimated constants c_k of Theta_hat_e " << vec(t.environment_constant_final, 4)
+        << " N";
     }
     m << ".\n\n";
   } else {
@@ -117,11 +105,9 @@ void write_results(std::ostringstream& m, const Scenario& sc, const RunResult& r
   const std::array<double, 2> ratios{t.master_torque_ratio, t.slave_torque_ratio};
   for (std::size_t i = 0; i < 2; ++i) {
     const AgentResult& a = r.agents[i];
-    m << "| " << a.name << " | " << a.max_abs_torque.transpose() << " | "
-      << fixed(100.0 * ratios[i], 1) << "% | " << fixed(100.0 * a.saturated_fraction, 2) << "% |\n";
-    if (a.diverged) {
-      m << "\n**" << a.name << " diverged** (non-finite plant state).\n\n";
-    }
+    m << "| " << a.name << " | " << vec(a.max_abs_torque, 4) << " | " << fixed(100.0 * ratios[i], 1)
+      << "% | " << fixed(100.0 * a.saturated_fraction, 2) << "% |\n";
+    write_divergence(m, a);
   }
   if (t.scheme == "antsm") {
     m << "\nCompensatory bounds of the slave over the window: max B_sd (6.15) "
@@ -132,17 +118,21 @@ void write_results(std::ostringstream& m, const Scenario& sc, const RunResult& r
 
 }  // namespace
 
-void add_teleop_values(std::map<std::string, double>& v, const TeleopResult& t) {
-  const auto box = [&](const std::string& p, const BoxStats& b) {
-    v[p + ".mean"] = b.mean;
-    v[p + ".stddev"] = b.stddev;
-    v[p + ".median"] = b.median;
-    v[p + ".max"] = b.max;
-    v[p + ".min"] = b.min;
-  };
-  box("teleop.error", t.error);
+std::string TeleopKind::describe(const Scenario& sc) const {
+  const TeleopSpec& t = spec_of<TeleopSpec>(sc);
+  return std::string("teleoperation (") + name_of(t.scheme) + "): master " + t.master + ", slave " +
+         t.slave;
+}
+
+std::unique_ptr<Run> TeleopKind::build(const Scenario& sc, const BusTapFactory& taps) const {
+  return std::make_unique<TeleopRun>(sc, taps);
+}
+
+void TeleopKind::add_values(const RunResult& r, std::map<std::string, double>& v) const {
+  const TeleopResult& t = result_of<TeleopResult>(r);
+  put_box(v, "teleop.error", t.error);
   if (t.master_error.n > 0) {
-    box("teleop.master_error", t.master_error);
+    put_box(v, "teleop.master_error", t.master_error);
   }
   const std::array<std::string, 3> axes{"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
@@ -168,35 +158,30 @@ void add_teleop_values(std::map<std::string, double>& v, const TeleopResult& t) 
   v["teleop.condition.holds_corrected"] = t.condition.mixed_feedback_better ? 1.0 : 0.0;
 }
 
-std::string teleop_report_markdown(const Scenario& sc, const RunResult& r, bool with_plots) {
-  const TeleopResult& t = *r.teleop;
+SummarySection TeleopKind::summary_section(const RunResult& r) const {
+  const TeleopResult& t = result_of<TeleopResult>(r);
+  SummarySection s;
+  s.name = "teleop";
+  s.text = {{"scheme", t.scheme}, {"master", t.master}, {"slave", t.slave}};
+  std::map<std::string, double> v;
+  add_values(r, v);
+  for (const auto& [k, value] : v) {
+    s.values[k.substr(std::string("teleop.").size())] = value;
+  }
+  return s;
+}
+
+std::string TeleopKind::report(const Scenario& sc, const RunResult& r, bool with_plots) const {
+  const TeleopResult& t = result_of<TeleopResult>(r);
   std::ostringstream m;
-  m << "# " << sc.name << " (" << t.scheme << ")\n\n";
-  if (!sc.description.empty()) {
-    m << sc.description << "\n\n";
-  }
-  if (!sc.thesis_section.empty()) {
-    m << "Thesis: " << sc.thesis_section << ". ";
-  }
-  m << "Scenario file: `" << sc.file << "`, seed " << sc.seed << ".";
-  for (const auto& o : sc.overrides) {
-    m << " `" << o << "`";
-  }
-  m << "\n\nSimulated " << fixed(r.simulated_s, 2) << " s in " << fixed(r.wall_s, 2)
-    << " s wall; control period " << sc.control_period_s * 1e3 << " ms, physics step "
-    << sc.physics_step_s * 1e3 << " ms.\n\n";
+  write_page_head(m, sc, r, t.scheme);
   write_setup(m, sc, t);
   m << thesis_reference_section(sc, r);
-  write_results(m, sc, r, t);
-  m << "\n## Network\n\n| link | sent | loss rate | delay min / mean / max (ms) | max equivalent "
-       "delay (ms) | out of order |\n| --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& l : r.links) {
-    m << "| " << l.from << " -> " << l.to << " | " << l.stats.sent << " | "
-      << fixed(100.0 * l.stats.loss_rate(), 2) << "% | " << fixed(1e3 * l.stats.delay_min_s, 2)
-      << " / " << fixed(1e3 * l.stats.mean_delay_s(), 2) << " / "
-      << fixed(1e3 * l.stats.delay_max_s, 2) << " | " << fixed(1e3 * l.max_age_s, 1) << " | "
-      << l.stale << " |\n";
-  }
+  write_errors(m, sc, r, t);
+  write_force_and_torques(m, r, t);
+  write_bus_section(m, r);
+  m << "\n## Network\n\n";
+  write_network_table(m, r);
   if (with_plots) {
     m << "\n## Plots\n\n![tracking](tracking.png)\n\n![errors](errors.png)\n\n"
       << "![forces](forces.png)\n\n![torques](torques.png)\n";
@@ -205,24 +190,22 @@ std::string teleop_report_markdown(const Scenario& sc, const RunResult& r, bool 
   return m.str();
 }
 
-void write_teleop_plots(const Scenario& sc, const std::filesystem::path& dir) {
-  const std::string m = sc.teleop->master;
-  const std::string s = sc.teleop->slave;
+void TeleopKind::plots(const Scenario& sc, const std::vector<std::string>& /*columns*/,
+                       const std::filesystem::path& dir) const {
+  const std::string& m = spec_of<TeleopSpec>(sc).master;
+  const std::string& s = spec_of<TeleopSpec>(sc).slave;
   const std::string csv = (dir / "timeseries.csv").string();
   std::vector<PlotPanel> tracking;
+  std::vector<PlotPanel> forces;
   for (const char* a : {"x", "y", "z"}) {
     const std::string ax(a);
     tracking.push_back({ax + " [m]", {m + "_r_" + ax, m + "_" + ax, s + "_" + ax}});
+    forces.push_back({"f_" + ax + " [N]", {"fe_" + ax, "fhat_" + ax}});
   }
   plot_timeseries(csv, dir / "tracking.png",
                   sc.name + ": reference x_r, master x_m and slave x_s (Figs. 6.5-6.6)", tracking);
   plot_timeseries(csv, dir / "errors.png", sc.name + ": x_s - x_m",
                   {{"error [m]", {s + "_e_x", s + "_e_y", s + "_e_z"}}});
-  std::vector<PlotPanel> forces;
-  for (const char* a : {"x", "y", "z"}) {
-    const std::string ax(a);
-    forces.push_back({"f_" + ax + " [N]", {"fe_" + ax, "fhat_" + ax}});
-  }
   plot_timeseries(csv, dir / "forces.png",
                   sc.name +
                       ": environment force at the slave (fe) and on the master (fhat), "

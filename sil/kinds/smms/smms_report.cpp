@@ -1,137 +1,24 @@
-#include "sil/report/smms_report.hpp"
+// The report page of a chapter-7 run: the set-up, the wrench allocation of Figs. 7.11-7.13,
+// the internal wrench of Figs. 7.7-7.8, the tracking of Figs. 7.5-7.6 and 7.9-7.10, the wrench
+// prediction of Fig. 7.4 and the torques (smms_kind.cpp assembles it).
+#include "sil/kinds/smms/smms_report.hpp"
 
 #include "firmware/math/ntsm_power.hpp"
-#include "firmware/math/types.hpp"
-#include "sil/report/metrics.hpp"
-#include "sil/report/plotter.hpp"
-#include "sil/report/run_report.hpp"
+#include "sil/report/report_format.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <iomanip>
 #include <optional>
 #include <ostream>
-#include <sstream>
 #include <utility>
-#include <vector>
 
 namespace antsm::sil {
 
 namespace {
 
 constexpr std::array<const char*, 6> kWrench{"fx", "fy", "fz", "tx", "ty", "tz"};
-constexpr std::array<const char*, 3> kAxes{"x", "y", "z"};
-
-// Numbers as on the other report pages: fixed or scientific digits, n/a for NaN.
-std::string num(double v, int digits, bool scientific) {
-  if (!std::isfinite(v)) {
-    return std::isnan(v) ? "n/a" : (v > 0 ? "inf" : "-inf");
-  }
-  std::ostringstream s;
-  s << (scientific ? std::scientific : std::fixed) << std::setprecision(digits) << v;
-  return s.str();
-}
-
-std::string fixed(double v, int digits = 3) {
-  return num(v, digits, false);
-}
-
-std::string sci(double v, int digits = 3) {
-  return num(v, digits, true);
-}
-
-std::string milli(double v) {  // in units of 10^-3
-  return fixed(1e3 * v, 3);
-}
-
-std::string vec(const Vec3& v, int digits = 3) {
-  return "[" + fixed(v(0), digits) + ", " + fixed(v(1), digits) + ", " + fixed(v(2), digits) + "]";
-}
-
-std::string list(const std::vector<double>& v) {
-  std::ostringstream s;
-  s << "[";
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    s << (i > 0 ? ", " : "") << v[i];
-  }
-  s << "]";
-  return s.str();
-}
-
-// ---- summary keys ----
-
-template <typename V, std::size_t K>
-void put_components(std::map<std::string, double>& v, const std::string& p, const V& x,
-                    const std::array<const char*, K>& names) {
-  for (std::size_t k = 0; k < K; ++k) {
-    v[p + "." + names[k]] = x(static_cast<Eigen::Index>(k));
-  }
-}
-
-void put_box(std::map<std::string, double>& v, const std::string& p, const BoxStats& b) {
-  v[p + ".mean"] = b.mean;
-  v[p + ".stddev"] = b.stddev;
-  v[p + ".median"] = b.median;
-  v[p + ".max"] = b.max;
-  v[p + ".min"] = b.min;
-}
-
-}  // namespace
-
-void add_smms_values(std::map<std::string, double>& v, const SmmsResult& s) {
-  put_components(v, "smms.object_wrench", s.object_wrench_mean, kWrench);
-  put_components(v, "smms.leader_wrench", s.leader_wrench_mean, kWrench);
-  put_components(v, "smms.follower_wrench", s.follower_wrench_mean, kWrench);
-  put_components(v, "smms.leader_wrench_final", s.leader_wrench_final, kWrench);
-  put_components(v, "smms.predicted_wrench_final", s.predicted_wrench_final, kWrench);
-  const std::array<std::pair<const char*, const Vec3*>, 10> vectors{{
-      {"smms.measured_force_mean", &s.measured_force_mean},
-      {"smms.predicted_force_mean", &s.predicted_force_mean},
-      {"smms.displacement", &s.displacement},
-      {"smms.additional_torque", &s.additional_torque_mean},
-      {"smms.allocated_torque", &s.allocated_torque_mean},
-      {"smms.internal_force_max", &s.internal_force_max},
-      {"smms.internal_torque_max", &s.internal_torque_max},
-      {"smms.printed_force_max", &s.printed_force_max},
-      {"smms.printed_torque_max", &s.printed_torque_max},
-      {"smms.slave_torque_limit", &s.slave_torque_limit},
-  }};
-  for (const auto& [key, x] : vectors) {
-    put_components(v, key, *x, kAxes);
-  }
-  v["smms.internal_force_max.max"] = s.internal_force_max.maxCoeff();
-  v["smms.internal_torque_max.max"] = s.internal_torque_max.maxCoeff();
-  v["smms.resultant_error_max"] = s.resultant_error_max;
-  v["smms.squeeze_max"] = s.squeeze_max;
-  v["smms.squeeze_initial"] = s.squeeze_initial;
-  v["smms.measured_force_sd"] = s.measured_force_sd;
-  v["smms.predicted_force_sd"] = s.predicted_force_sd;
-  v["smms.master_convergence_s"] = s.master_convergence_s;
-  v["smms.object_convergence_s"] = s.object_convergence_s;
-  v["smms.torque_ratio.master"] = s.master_torque_ratio;
-  v["smms.torque_ratio.leader"] = s.leader_torque_ratio;
-  v["smms.torque_ratio.follower"] = s.follower_torque_ratio;
-  const std::array<std::pair<const char*, const BoxStats*>, 9> boxes{{
-      {"smms.internal_force", &s.internal_force},
-      {"smms.internal_torque", &s.internal_torque},
-      {"smms.master_position_error", &s.master_position_error},
-      {"smms.master_orientation_error", &s.master_orientation_error},
-      {"smms.object_position_error", &s.object_position_error},
-      {"smms.object_orientation_error", &s.object_orientation_error},
-      {"smms.follower_position_error", &s.follower_position_error},
-      {"smms.follower_orientation_error", &s.follower_orientation_error},
-      {"smms.force_prediction_error", &s.force_prediction_error},
-  }};
-  for (const auto& [key, b] : boxes) {
-    put_box(v, key, *b);
-  }
-}
-
-namespace {
-
-// ---- the report page ----
 
 // The thesis's allocation of §7.3 for the two distributions it shows, as printed.
 struct ThesisAllocation {
@@ -154,19 +41,6 @@ std::optional<ThesisAllocation> thesis_allocation(const SmmsSpec& s) {
     return ThesisAllocation{"zeta = lambda = [0.3, 0.7]", "-", "-1.232", "-2.864", "0.016", false};
   }
   return std::nullopt;
-}
-
-void write_header(std::ostream& m, const Scenario& sc, const RunResult& r) {
-  std::string origin = sc.thesis_section.empty() ? "" : "Thesis: " + sc.thesis_section + ". ";
-  origin += "Scenario file: `" + sc.file + "`, seed " + std::to_string(sc.seed) + ".";
-  for (const auto& o : sc.overrides) {
-    origin += " `" + o + "`";
-  }
-  m << "# " << sc.name << " (single master, two cooperating slaves)\n\n"
-    << (sc.description.empty() ? "" : sc.description + "\n\n") << origin << "\n\nSimulated "
-    << fixed(r.simulated_s, 2) << " s in " << fixed(r.wall_s, 2) << " s wall; control period "
-    << sc.control_period_s * 1e3 << " ms, physics step " << sc.physics_step_s * 1e3
-    << " ms; metrics over [" << sc.metrics_from_s << ", " << sc.metrics_to_s << "] s.\n\n";
 }
 
 void write_law_setup(std::ostream& m, const Scenario& sc, const SmmsSpec& s) {
@@ -290,17 +164,6 @@ void write_allocation(std::ostream& m, const SmmsSpec& s, const SmmsResult& t) {
   write_torque_balance(m, t, th);
 }
 
-// One BoxStats as a table row, values multiplied by scale.
-void box_row(std::ostream& m, const std::string& label, const BoxStats& b, double scale,
-             const std::string& thesis) {
-  const auto f = [&](double v) { return fixed(scale * v, 3); };
-  m << "| " << label << " | " << f(b.mean) << " | " << f(b.stddev) << " | " << f(b.median) << " | "
-    << f(b.max) << " | " << f(b.min) << " | " << thesis << " |\n";
-}
-
-constexpr const char* kBoxHeader =
-    " | mean | SD | median | max | min | thesis |\n| --- | --- | --- | --- | --- | --- | --- |\n";
-
 void write_internal(std::ostream& m, const SmmsResult& t) {
   m << "## Internal wrench (Figs. 7.7-7.8)\n\n"
     << "The internal wrench of the point contacts (7.37), largest |component| over the contacts, "
@@ -397,120 +260,17 @@ void write_torques(std::ostream& m, const RunResult& r, const SmmsResult& t) {
   }
 }
 
-void write_network(std::ostream& m, const RunResult& r) {
-  if (r.links.empty()) {
-    return;
-  }
-  m << "\n## Network\n\n| channel | packets | lost | mean delay (ms) | max delay (ms) | max age "
-       "seen (ms) | stale |\n| --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& l : r.links) {
-    m << "| " << l.from << " to " << l.to << " | " << l.stats.sent << " | "
-      << fixed(100.0 * l.stats.loss_rate(), 2) << "% | " << fixed(1e3 * l.stats.mean_delay_s(), 2)
-      << " | " << fixed(1e3 * l.stats.delay_max_s, 2) << " | " << fixed(1e3 * l.max_age_s, 1)
-      << " | " << l.stale << " |\n";
-  }
-}
-
-// ---- plots ----
-
-struct PlotSpec {
-  std::string file;
-  std::string title;
-  std::vector<PlotPanel> panels;
-};
-
-std::vector<std::string> suffixed(const std::string& stem, const std::array<const char*, 3>& s) {
-  return {stem + s[0], stem + s[1], stem + s[2]};
-}
-
-std::vector<std::string> axes_of(const std::string& stem) {
-  return suffixed(stem, kAxes);
-}
-
-std::vector<std::string> joints_of(const std::string& stem) {
-  return suffixed(stem, {"1", "2", "3"});
-}
-
-// One panel per axis a, holding the columns stem + a of every stem.
-std::vector<PlotPanel> per_axis(const std::string& name, const std::string& unit,
-                                const std::vector<std::string>& stems) {
-  std::vector<PlotPanel> out;
-  for (const char* a : kAxes) {
-    std::vector<std::string> cols;
-    cols.reserve(stems.size());
-    for (const auto& s : stems) {
-      cols.push_back(s + a);
-    }
-    out.push_back({name + a + " [" + unit + "]", cols});
-  }
-  return out;
-}
-
-std::vector<PlotSpec> plot_specs(const std::string& n) {
-  std::vector<PlotPanel> object = per_axis("", "m", {"m_", "obj_"});
-  object.push_back({"e^a object - desired", axes_of("obj_ea_")});
-  return {
-      {"master_tracking.png", n + ": master x_m and its reference x_r (7.3), Fig. 7.5",
-       per_axis("", "m", {"m_r_", "m_"})},
-      {"master_orientation.png",
-       n + ": orientation error e^a of the master against x_r, Fig. 7.6",
-       {{"e^a", axes_of("m_ea_")}}},
-      {"object.png", n + ": object (from the leader's grasp) against the master, Figs. 7.9-7.10",
-       object},
-      {"forces.png",
-       n + ": allocated forces, leader hL, follower hF, object hO (Figs. 7.11-7.12; ours: on "
-           "the object)",
-       per_axis("f_", "N", {"hL_f", "hF_f", "hO_f"})},
-      {"allocated_torques.png",
-       n + ": allocated torques hL, hF and the additional torque Delta x f_O, Fig. 7.13",
-       per_axis("t_", "N m", {"hL_t", "hF_t", "tadd_"})},
-      {"internal.png",
-       n + ": internal wrench at the leader's contact (7.37), Figs. 7.7-7.8",
-       {{"f_int [N]", axes_of("fint_")}, {"t_int [N m]", axes_of("tint_")}}},
-      {"prediction.png", n + ": leader's force h0 and the master's prediction hhat (7.7), Fig. 7.4",
-       per_axis("f_", "N", {"h0_f", "hhat_f"})},
-      {"torques.png",
-       n + ": joint torques",
-       {{"master [N m]", joints_of("m_tau")},
-        {"leader [N m]", joints_of("l_tau")},
-        {"follower [N m]", joints_of("f_tau")}}},
-      {"network.png",
-       n + ": equivalent delays of the channels",
-       {{"age [ms]", {"Tm0_age_ms", "T0m_age_ms", "Ti0_age_ms"}}}},
-  };
-}
-
 }  // namespace
 
-std::string smms_report_markdown(const Scenario& sc, const RunResult& r, bool with_plots) {
-  const SmmsSpec defaults{};
-  const SmmsSpec& s = sc.smms ? *sc.smms : defaults;
-  const SmmsResult& t = *r.smms;
-  std::ostringstream m;
-  write_header(m, sc, r);
+void write_smms_sections(std::ostream& m, const Scenario& sc, const RunResult& r) {
+  const SmmsSpec& s = spec_of<SmmsSpec>(sc);
+  const SmmsResult& t = result_of<SmmsResult>(r);
   write_setup(m, sc, s, t);
   write_allocation(m, s, t);
   write_internal(m, t);
   write_tracking(m, t);
   write_prediction(m, t);
   write_torques(m, r, t);
-  m << "\n" << thesis_reference_section(sc, r);
-  write_network(m, r);
-  if (with_plots) {
-    m << "\n## Plots\n";
-    for (const auto& p : plot_specs(sc.name)) {
-      m << "\n![" << p.file.substr(0, p.file.size() - 4) << "](" << p.file << ")\n";
-    }
-  }
-  m << "\nFiles: `timeseries.csv` (time series), `summary.json` (all figures above).\n";
-  return m.str();
-}
-
-void write_smms_plots(const Scenario& sc, const std::filesystem::path& dir) {
-  const std::string csv = (dir / "timeseries.csv").string();
-  for (const auto& p : plot_specs(sc.name)) {
-    plot_timeseries(csv, dir / p.file, p.title, p.panels);
-  }
 }
 
 }  // namespace antsm::sil

@@ -1,0 +1,33 @@
+// What a chapter-6 law did in a period, for either side and any scheme: the torque, its
+// status and, for the sliding-mode laws, the surface, the gain and Theta_hat.
+#pragma once
+
+#include "firmware/control/joint_pd.hpp"
+#include "firmware/math/types.hpp"
+
+namespace antsm::node {
+
+struct TeleopStep {
+  Vec3 tau = Vec3::Zero();
+  Vec3 s = Vec3::Zero();
+  double theta_hat = 0.0;
+  double kappa = 0.0;
+  control::StepStatus status = control::StepStatus::kOk;
+};
+
+template <typename Out>
+TeleopStep teleop_step(const Out& out) {
+  TeleopStep t;
+  t.tau = out.tau;
+  t.status = out.status;
+  if constexpr (requires { out.s; }) {
+    t.s = out.s;
+    t.kappa = out.kappa;
+  }
+  if constexpr (requires { out.theta_hat; }) {
+    t.theta_hat = out.theta_hat;
+  }
+  return t;
+}
+
+}  // namespace antsm::node

@@ -1,0 +1,205 @@
+// The consensus kind (chapters 4-5): its run (consensus_run.hpp), its report page (tracking
+// errors, the §4.3 estimation and selection, the CAN buses, the graph and its links) and its
+// plots.
+#include "sil/kinds/consensus/consensus_kind.hpp"
+
+#include "sil/kinds/consensus/consensus_run.hpp"
+#include "sil/report/plotter.hpp"
+#include "sil/report/report_format.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+namespace antsm::sil {
+
+namespace {
+
+using Columns = std::vector<std::string>;
+
+// §4.3: noise estimates against the truth, velocity estimation, energy index, selection.
+void write_estimation_section(std::ostream& m, const RunResult& r) {
+  const bool any = std::any_of(r.agents.begin(), r.agents.end(), [](const AgentResult& a) {
+    return a.estimated || a.energy_index.n > 0;
+  });
+  if (!any) {
+    return;
+  }
+  m << "\n## Estimation and neighbour selection (§4.3)\n\n"
+    << "| agent | R true (rad^2) | R estimate (rad^2) | V_q true / estimate (rad^2/s) | velocity "
+       "error RMS (rad/s) | P repairs / resets | energy index mean / min | neighbours used |\n"
+    << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  const auto triple = [](const Vec3& v) { return sci(v(0)) + ", " + sci(v(1)) + ", " + sci(v(2)); };
+  for (const auto& a : r.agents) {
+    m << "| " << a.name << " | ";
+    if (a.estimated) {
+      m << triple(a.measurement_variance_true) << " | " << triple(a.measurement_variance_estimate)
+        << " | " << triple(a.position_intensity_true) << " / "
+        << triple(a.position_intensity_estimate) << " | " << sci(a.velocity_error_rms) << " | "
+        << a.covariance_repairs << " / " << a.covariance_resets << " | ";
+    } else {
+      m << "- | - | - | - | - | ";
+    }
+    if (a.energy_index.n > 0) {
+      m << fixed(a.energy_index.mean, 3) << " / " << fixed(a.energy_index.min, 3) << " | "
+        << fixed(100.0 * a.selected_fraction, 1) << "% |\n";
+    } else {
+      m << "- | - |\n";
+    }
+  }
+}
+
+void write_tracking_section(std::ostream& m, const Scenario& sc, const RunResult& r) {
+  m << "## Tracking error ||p_i - p_0|| over [" << sc.metrics_from_s << ", " << sc.metrics_to_s
+    << "] s\n\n"
+    << "| agent | mean (m) | median (m) | IQR (m) | outliers | max (m) | final (m) | max abs "
+       "torque (N m) | saturated |\n"
+    << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& a : r.agents) {
+    m << "| " << a.name << " (" << a.model << ") | " << sci(a.error.mean) << " | "
+      << sci(a.error.median) << " | [" << sci(a.error.q1) << ", " << sci(a.error.q3) << "] | "
+      << a.error.outliers << " | " << sci(a.error.max) << " | " << sci(a.final_error) << " | "
+      << fixed(a.max_abs_torque(0)) << ", " << fixed(a.max_abs_torque(1)) << ", "
+      << fixed(a.max_abs_torque(2)) << " | " << fixed(100.0 * a.saturated_fraction, 1) << "% |\n";
+    write_divergence(m, a);
+  }
+}
+
+// The columns of the table that end in suffix (and start with prefix).
+Columns with_suffix(const Columns& cols, const std::string& suffix,
+                    const std::string& prefix = "") {
+  Columns out;
+  for (const auto& c : cols) {
+    if (c.size() > suffix.size() &&
+        c.compare(c.size() - suffix.size(), suffix.size(), suffix) == 0 &&
+        c.rfind(prefix, 0) == 0) {
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+// Per arm: the columns that start with <arm>_<stem> (and are longer than that).
+std::vector<PlotPanel> per_arm(const Scenario& sc, const Columns& cols, const std::string& stem,
+                               const std::string& unit) {
+  std::vector<PlotPanel> out;
+  for (const auto& a : sc.arms) {
+    const std::string head = a.name + "_" + stem;
+    Columns c;
+    for (const auto& col : cols) {
+      if (col.rfind(head, 0) == 0 && col.size() > head.size()) {
+        c.push_back(col);
+      }
+    }
+    out.push_back({a.name + " " + unit, c});
+  }
+  return out;
+}
+
+// §4.3: Fig. 4.17, 4.18(a) and 4.21 counterparts.
+void write_estimation_plots(const Scenario& sc, const Columns& cols, const std::string& csv,
+                            const std::filesystem::path& dir) {
+  const ControllerSpec& c = spec_of<ConsensusSpec>(sc).controller;
+  if (c.estimator.enabled) {
+    std::vector<PlotPanel> est = per_arm(sc, cols, "R", "R [rad^2]");
+    est.push_back({"velocity error [rad/s]", with_suffix(cols, "_qd_err")});
+    const std::string a0 = sc.arms.front().name;
+    est.push_back({a0 + " q1 [rad] (Fig. 4.17)", {a0 + "_qm1", a0 + "_q1", a0 + "_qhat1"}});
+    plot_timeseries(csv, dir / "estimation.png",
+                    sc.name + ": measurement-noise estimates (4.33), dashed: true (Fig. 4.18a)",
+                    est);
+  }
+  if (!c.energy.damping.empty()) {
+    std::vector<PlotPanel> en{{"energy index", with_suffix(cols, "_varpi")},
+                              {"||E|| [J]", with_suffix(cols, "_E")}};
+    if (c.selection.enabled) {
+      for (const auto& a : sc.arms) {
+        const auto sel = with_suffix(cols, "_to_" + a.name + "_omega");
+        if (!sel.empty()) {
+          en.push_back({"Omega into " + a.name, sel});
+        }
+      }
+    }
+    plot_timeseries(csv, dir / "energy.png",
+                    sc.name + ": energy indexes (4.35) and selection indexes (Fig. 4.21)", en);
+  }
+}
+
+}  // namespace
+
+std::string ConsensusKind::describe(const Scenario& sc) const {
+  const Graph g(sc.network.adjacency, sc.network.leader_weights);
+  const GraphReport r = g.report();
+  return std::string("graph: leader globally reachable, followers ") +
+         (r.followers_strongly_connected ? "strongly"
+                                         : (r.followers_weakly_connected ? "weakly" : "not")) +
+         " connected, " + (r.followers_balanced ? "balanced" : "unbalanced");
+}
+
+std::unique_ptr<Run> ConsensusKind::build(const Scenario& sc, const BusTapFactory& taps) const {
+  return std::make_unique<ConsensusRun>(sc, taps);
+}
+
+void ConsensusKind::add_values(const RunResult& /*r*/, std::map<std::string, double>& /*v*/) const {
+  // Every figure of a consensus run is an agent's or a link's (the common keys).
+}
+
+SummarySection ConsensusKind::summary_section(const RunResult& r) const {
+  const GraphReport& g = result_of<ConsensusResult>(r).graph;
+  SummarySection s;
+  s.name = "graph";
+  s.flags = {{"leader_globally_reachable", g.leader_globally_reachable},
+             {"followers_strongly_connected", g.followers_strongly_connected},
+             {"followers_weakly_connected", g.followers_weakly_connected},
+             {"followers_balanced", g.followers_balanced}};
+  return s;
+}
+
+std::string ConsensusKind::report(const Scenario& sc, const RunResult& r, bool with_plots) const {
+  const GraphReport& g = result_of<ConsensusResult>(r).graph;
+  std::ostringstream m;
+  write_page_head(m, sc, r, "");
+  m << thesis_reference_section(sc, r);
+  write_tracking_section(m, sc, r);
+  write_estimation_section(m, r);
+  write_bus_section(m, r);
+  m << "\n## Network\n\nGraph: leader globally reachable: " << yes(g.leader_globally_reachable)
+    << "; followers strongly connected: " << yes(g.followers_strongly_connected)
+    << ", weakly connected: " << yes(g.followers_weakly_connected)
+    << ", balanced: " << yes(g.followers_balanced) << ".\n\n";
+  write_network_table(m, r);
+  if (with_plots) {
+    const ControllerSpec& c = spec_of<ConsensusSpec>(sc).controller;
+    m << "\n## Plots\n\n![tracking](tracking.png)\n\n![errors](errors.png)\n\n"
+      << "![torques](torques.png)\n\n![network](network.png)\n";
+    if (c.estimator.enabled) {
+      m << "\n![estimation](estimation.png)\n";
+    }
+    if (!c.energy.damping.empty()) {
+      m << "\n![energy](energy.png)\n";
+    }
+  }
+  m << "\nFiles: `timeseries.csv` (time series), `summary.json` (all figures above).\n";
+  return m.str();
+}
+
+void ConsensusKind::plots(const Scenario& sc, const Columns& cols,
+                          const std::filesystem::path& dir) const {
+  std::vector<PlotPanel> tracking;
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto c = with_suffix(cols, std::string("_") + axis);  // L_<axis> (leader) first
+    tracking.push_back({std::string(axis) + " [m]", c});
+  }
+  const std::string csv = (dir / "timeseries.csv").string();
+  plot_timeseries(csv, dir / "tracking.png", sc.name + ": end-effector positions (L: leader)",
+                  tracking);
+  plot_timeseries(csv, dir / "errors.png", sc.name + ": tracking error ||p_i - p_0||",
+                  {{"error [m]", with_suffix(cols, "_e")}});
+  plot_timeseries(csv, dir / "torques.png", sc.name + ": applied joint torques",
+                  per_arm(sc, cols, "tau", "torque [N m]"));
+  plot_timeseries(
+      csv, dir / "network.png", sc.name + ": equivalent delay (3.34) and losses",
+      {{"age [ms]", with_suffix(cols, "_age_ms")}, {"lost", with_suffix(cols, "_lost")}});
+  write_estimation_plots(sc, cols, csv, dir);
+}
+
+}  // namespace antsm::sil

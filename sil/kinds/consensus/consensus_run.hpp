@@ -1,0 +1,78 @@
+// A consensus run (chapters 4-5): the virtual leader (agent 0) and the followers of the
+// scenario's [[arm]] tables on the directed graph of [network], each follower a simulated arm
+// whose controller runs the firmware's consensus role (consensus_agent.hpp).
+//
+// One control period k, t_k = k T:
+//   1. every link delivers the packets due by t_k to the receiving role's inbox;
+//   2. every follower's arm controller runs its role on the joint state (torque held for the
+//      period);
+//   3. on packet periods the leader and every follower publish their state at t_k, one
+//      encoded agent packet each, into their outgoing links (delay and Gilbert-Elliott loss
+//      decided per packet);
+//   4. the metrics are accumulated and, on record periods, the time series recorded;
+//   5. every plant integrates over [t_k, t_k + T].
+// A packet sent at t_k with delay d is therefore usable from the first period >= t_k + d.
+#pragma once
+
+#include "sil/kinds/consensus/consensus_agent.hpp"
+#include "sil/net/agent_wire.hpp"
+#include "sil/net/graph.hpp"
+#include "sil/sim/leader.hpp"
+#include "sil/sim/run_kind.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace antsm::sil {
+
+class ConsensusRun final : public Run {
+ public:
+  ConsensusRun(const Scenario& sc, const BusTapFactory& taps);
+  ~ConsensusRun() override;
+
+  std::vector<std::string> columns() const override;
+  void control(const PeriodTick& tick) override;
+  void record(std::span<double> row) const override;
+  void advance(const PeriodTick& tick) override;
+  void finish(const CsvTable& timeseries, RunResult& result) override;
+
+ private:
+  struct Link {
+    int from;  // -1: leader
+    int to;
+    std::size_t inbox;  // the link's index among the receiver's links
+    Channel<WireBytes> channel;
+    bool last_lost = false;
+    double max_age_s = 0.0;
+    int ordinal = -1;  // index among the receiving agent's neighbour links (-1: the leader)
+  };
+  struct Window;  // the metrics window's samples
+
+  void build_links();
+  void add_estimation_columns(std::vector<std::string>& cols, const std::string& p, int n) const;
+  void record_estimation(std::size_t i, std::span<double> row, std::size_t& c) const;
+  void accumulate(double t, bool sample);
+  void finish_agent(std::size_t i, const CsvTable& table, RunResult& result) const;
+  double best_lag(const CsvTable& t, std::size_t agent) const;
+  TransitionMetrics transition_of(const CsvTable& t, std::size_t agent) const;
+
+  const Scenario& sc_;
+  const ControllerSpec& controller_;
+  Graph graph_;
+  LeaderTrajectory leader_;
+  std::vector<std::unique_ptr<ConsensusAgentBase>> agents_;
+  std::vector<std::unique_ptr<Link>> links_;
+  std::vector<protocol::AgentOutbox> outboxes_;  // [0] the leader, [i + 1] follower i
+  std::vector<WireBytes> packets_;               // this period's, per outbox
+  control::AgentState leader_state_{};
+  TimeNs now_ = 0;
+  bool sliding_mode_ = false;  // record the NTSM internals
+  bool adaptive_ = false;      // and the adaptive ones
+  bool estimating_ = false;    // the §4.3 estimator internals
+  bool energy_ = false;        // energy indexes
+  bool selecting_ = false;     // selection indexes per link
+  std::unique_ptr<Window> window_;
+  std::vector<AgentResult> agent_results_;
+};
+
+}  // namespace antsm::sil

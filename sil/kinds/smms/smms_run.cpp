@@ -1,0 +1,169 @@
+#include "sil/kinds/smms/smms_run.hpp"
+
+#include "sil/common/random.hpp"
+#include "sil/kinds/smms/smms_window.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace antsm::sil {
+
+namespace cs = control::smms;
+using model::PhantomOmni;
+
+namespace {
+
+const ArmSpec& arm_named(const Scenario& sc, const std::string& name) {
+  return *std::find_if(sc.arms.begin(), sc.arms.end(),
+                       [&](const ArmSpec& a) { return a.name == name; });
+}
+
+std::size_t capacity(const DelaySpec& d, double packet_period_s) {
+  return static_cast<std::size_t>(std::ceil(d.max_delay_s() / packet_period_s)) + 8U;
+}
+
+BusTap tap_of(const BusTapFactory& taps, const std::string& name) {
+  return taps ? taps(name) : BusTap{};
+}
+
+// The boards of a slave are rated for its drive limit when the scenario lifts it.
+std::vector<double> slave_rating(const SmmsSpec& s) {
+  if (s.slave_torque_limit_nm <= 0.0) {
+    return {};
+  }
+  return std::vector<double>(3, s.slave_torque_limit_nm);
+}
+
+// What the object applies to a slave besides its payload: minus the torque part of its share.
+Vec6 torque_load(const Vec6& share) {
+  Vec6 h = Vec6::Zero();
+  h.tail<3>() = -share.tail<3>();
+  return h;
+}
+
+}  // namespace
+
+SmmsRun::SmmsRun(const Scenario& sc, const BusTapFactory& taps)
+    : sc_(sc),
+      spec_(spec_of<SmmsSpec>(sc)),
+      cooperation_(cooperation_of(sc)),
+      master_arm_(sc, arm_named(sc, spec_.master), stream_seed(sc.seed, 100),
+                  smms_plant(sc, arm_named(sc, spec_.master), PhantomOmni::limits().torque_max),
+                  tap_of(taps, spec_.master)),
+      leader_arm_(sc, arm_named(sc, spec_.leader), stream_seed(sc.seed, 101),
+                  smms_plant(sc, arm_named(sc, spec_.leader), slave_torque_max(spec_)),
+                  tap_of(taps, spec_.leader), slave_rating(spec_)),
+      follower_arm_(sc, arm_named(sc, spec_.follower), stream_seed(sc.seed, 102),
+                    smms_plant(sc, arm_named(sc, spec_.follower), slave_torque_max(spec_)),
+                    tap_of(taps, spec_.follower), slave_rating(spec_)),
+      master_(make_master_role(sc, arm_named(sc, spec_.master))),
+      leader_(make_leader_role(sc, arm_named(sc, spec_.leader), cooperation_)),
+      follower_(make_follower_role(sc, arm_named(sc, spec_.follower), cooperation_)),
+      to_leader_(sc.network.delay, sc.network.loss, stream_seed(sc.seed, 1000),
+                 capacity(sc.network.delay, sc.network.packet_period_s)),
+      to_master_(sc.network.delay, sc.network.loss, stream_seed(sc.seed, 1001),
+                 capacity(sc.network.delay, sc.network.packet_period_s)),
+      to_follower_(spec_.cooperation_delay, sc.network.loss, stream_seed(sc.seed, 1002),
+                   capacity(spec_.cooperation_delay, sc.network.packet_period_s)),
+      physical_(*cs::WrenchAllocation<kSlaves>::create(cooperation_.allocation)),
+      human_(arm_named(sc, spec_.master).human_force),
+      desired_(spec_.desired_joints),
+      stiffness_{spec_.contact_force_stiffness, spec_.contact_torque_stiffness},
+      window_(std::make_unique<Window>(sc)) {
+  // Each slave carries its share zeta_i m_O of the object inside its integrator.
+  const Vec3 g(0.0, 0.0, -spec_.gravity);
+  leader_arm_.set_payload(cooperation_.payload(0),
+                          cooperation_.bases[0].rotation().transpose() * g);
+  follower_arm_.set_payload(cooperation_.payload(1),
+                            cooperation_.bases[1].rotation().transpose() * g);
+}
+
+SmmsRun::~SmmsRun() = default;
+
+cs::TaskMotion SmmsRun::true_motion(const Arm& arm, int base) const {
+  const PhantomOmni omni;
+  const Vec3 q = arm.q();
+  const Vec3 qd = arm.qd();
+  cs::TaskMotion local;
+  local.pose = omni.forward_kinematics(q).stacked();
+  local.twist = omni.geometric_jacobian(q) * qd;
+  local.accel = omni.geometric_jacobian(q) * arm.plant().acceleration() +
+                omni.geometric_jacobian_derivative(q, qd) * qd;
+  return base < 0 ? local : cooperation_.bases[static_cast<std::size_t>(base)].to_world(local);
+}
+
+// The physical load: the object's wrench (7.13) at its actual motion (the pose of the
+// leader's grasp (7.20)-(7.21)), shared as allocated; the force parts act as the slaves'
+// payloads inside their integrators, the torque parts as held external torques.
+void SmmsRun::share_load() {
+  object_ = cs::object_motion_from_arm<kSlaves>(cooperation_.grasp, 0, true_motion(leader_arm_, 0));
+  load_ = physical_
+              .allocate(cs::world_offsets<kSlaves>(cooperation_.grasp, object_.orientation()),
+                        cooperation_.object_wrench(object_))
+              .wrench;
+}
+
+// The operator at t: the wrench on the master's handle and q_d(t) of (7.3) with its
+// derivatives (central differences of the smooth expressions).
+void SmmsRun::operator_input(double t) {
+  h_h_ << human_[0](t), human_[1](t), human_[2](t), Vec3::Zero();
+  constexpr double kH = 1e-3;
+  Vec3 q;
+  Vec3 qd;
+  Vec3 qdd;
+  for (int k = 0; k < 3; ++k) {
+    const Expression& e = desired_[static_cast<std::size_t>(k)];
+    const double a = e(t - kH);
+    const double b = e(t);
+    const double c = e(t + kH);
+    q(k) = b;
+    qd(k) = (c - a) / (2.0 * kH);
+    qdd(k) = (c - 2.0 * b + a) / (kH * kH);
+  }
+  master_.set_operator(h_h_, q, qd, qdd);
+}
+
+void SmmsRun::control(const PeriodTick& tick) {
+  now_ = tick.now;
+  InboxDelivery<protocol::SmmsMotionMessage> at_leader(leader_.inbox());
+  InboxDelivery<protocol::SmmsWrenchMessage> at_master(master_.inbox());
+  InboxDelivery<protocol::SmmsForwardMessage> at_follower(follower_.inbox());
+  to_leader_.deliver(tick.now, at_leader);
+  to_master_.deliver(tick.now, at_master);
+  to_follower_.deliver(tick.now, at_follower);
+  share_load();
+  operator_input(tick.t_s);
+  master_arm_.control(tick.now, master_);
+  leader_.set_measured_wrench(load_[0]);
+  leader_arm_.control(tick.now, leader_);
+  if (tick.now == 0) {
+    // The run starts in a static hold: the follower is given the leader's grasp before it.
+    protocol::AgentOutbox setup(kSmmsLeaderAgent);
+    follower_.inbox().accept(encode_for_wire(setup, 0, leader_.forward()).view());
+  }
+  follower_arm_.control(tick.now, follower_);
+  if (tick.send) {
+    to_leader_.send(tick.now, encode_for_wire(master_out_, tick.now, master_.message()));
+    to_master_.send(tick.now, encode_for_wire(leader_out_, tick.now, leader_.wrench_message()));
+    to_follower_.send(tick.now, encode_for_wire(leader_out_, tick.now, leader_.forward()));
+  }
+  accumulate(tick.in_window);
+}
+
+void SmmsRun::advance(const PeriodTick& tick) {
+  Window& w = *window_;
+  const double dt = sc_.control_period_s;
+  master_arm_.set_external_wrench(h_h_.head<3>(), h_h_.tail<3>());
+  const Vec6 l = cooperation_.bases[0].wrench_to_local(torque_load(load_[0]));
+  const Vec6 f = cooperation_.bases[1].wrench_to_local(torque_load(load_[1]));
+  leader_arm_.set_external_wrench(l.head<3>(), l.tail<3>());
+  follower_arm_.set_external_wrench(f.head<3>(), f.tail<3>());
+  const std::array<Arm*, 3> arms{&master_arm_, &leader_arm_, &follower_arm_};
+  for (std::size_t i = 0; i < arms.size(); ++i) {
+    w.diverged[i] = !arms[i]->advance(tick.t_s, dt) || w.diverged[i];
+    w.tau_max[i] = w.tau_max[i].cwiseMax(arms[i]->applied_torque().cwiseAbs());
+  }
+}
+
+}  // namespace antsm::sil

@@ -1,0 +1,66 @@
+// A chapter-6 teleoperation run ([teleop]): a master and a slave Phantom Omni, each a
+// simulated arm (sil/sim/sim_arm.hpp) whose arm controller runs the firmware's master or
+// slave role (teleop_sites.hpp), coupled by two delayed channels, T1 master to slave and T2
+// slave to master, both drawn from [network.delay] and [network.loss], carrying the encoded
+// TeleopMasterMessage and TeleopSlaveMessage packets.
+//
+// One control period k, t_k = k T:
+//   1. both channels deliver the packets due by t_k to the roles' inboxes;
+//   2. the master's controller takes the operator's force f_h(t_k) and runs its role; the
+//      slave's takes its force sensor's f_e and runs its role;
+//   3. on packet periods both publish their packet at t_k;
+//   4. the metrics are accumulated and, on record periods, the time series recorded;
+//   5. both plants integrate over [t_k, t_k + T], the master pushed by f_h(t_k), the slave by
+//      the environment of its [arm.environment].
+// Results: the master and the slave as agents (error: ||x_m - x_r|| and ||x_s - x_m||), the
+// two links, and TeleopResult (Table 6.2, Fig. 6.7, (6.21)).
+// Time series: t; <m>_x.. (master), <m>_r_x.. (reference), <s>_x.., <s>_e_x.. (x_s - x_m);
+// per side _tau1..3, _s_norm, _theta; <s>_Bsd, <s>_Ba; fe_x.., fhat_x.., fh_x..; T1_age_ms,
+// T2_age_ms.
+#pragma once
+
+#include "firmware/model/phantom_omni.hpp"
+#include "sil/kinds/teleop/teleop_sites.hpp"
+#include "sil/net/agent_wire.hpp"
+#include "sil/sim/run_kind.hpp"
+#include "sil/sim/sim_arm.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace antsm::sil {
+
+class TeleopRun final : public Run {
+ public:
+  TeleopRun(const Scenario& sc, const BusTapFactory& taps);
+  ~TeleopRun() override;
+
+  std::vector<std::string> columns() const override;
+  void control(const PeriodTick& tick) override;
+  void record(std::span<double> row) const override;
+  void advance(const PeriodTick& tick) override;
+  void finish(const CsvTable& timeseries, RunResult& result) override;
+
+ private:
+  struct Window;
+  void accumulate();
+
+  const Scenario& sc_;
+  const TeleopSpec& spec_;
+  const ArmSpec& master_spec_;
+  const ArmSpec& slave_spec_;
+  SimArm<model::PhantomOmni> master_arm_;
+  SimArm<model::PhantomOmni> slave_arm_;
+  TeleopMasterSite master_;
+  TeleopSlaveSite slave_;
+  Channel<WireBytes> to_slave_;   // T1
+  Channel<WireBytes> to_master_;  // T2
+  protocol::AgentOutbox master_out_{kTeleopMasterAgent};
+  protocol::AgentOutbox slave_out_{kTeleopSlaveAgent};
+  std::vector<Expression> human_;
+  Vec3 f_h_ = Vec3::Zero();
+  TimeNs now_ = 0;
+  std::unique_ptr<Window> window_;
+};
+
+}  // namespace antsm::sil

@@ -1,0 +1,82 @@
+// The one small interface per kind of run (consensus of chapters 4-5, teleoperation of
+// chapter 6, single master and cooperating slaves of chapter 7) that the one engine drives
+// (simulation.hpp). A kind builds a Run from a scenario and knows how to show its results:
+// its summary keys, its section of summary.json, its report and its plots. The kinds are
+// registered by name in one table (sil/kinds/kind_table.cpp); no caller branches on a kind.
+// Adding a kind: a spec in RunSpec (scenario.hpp), a result in KindResult (run_result.hpp),
+// a Run and a RunKind, and a row in the table.
+#pragma once
+
+#include "sil/report/csv_table.hpp"
+#include "sil/scenario/scenario.hpp"
+#include "sil/sim/period_tick.hpp"
+#include "sil/sim/run_result.hpp"
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <ostream>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace antsm::sil {
+
+// One run of a kind, period by period (the engine's loop, simulation.cpp):
+//   control(tick)   deliver the packets due, run every arm's controller, publish, accumulate
+//                   the metrics window;
+//   record(row)     the time-series row of this instant, in the order of columns();
+//   advance(tick)   the plants over [t_k, t_k + T];
+//   finish(...)     the figures, once, after the last period.
+class Run {
+ public:
+  Run() = default;
+  Run(const Run&) = delete;
+  Run& operator=(const Run&) = delete;
+  Run(Run&&) = delete;
+  Run& operator=(Run&&) = delete;
+  virtual ~Run() = default;
+
+  virtual std::vector<std::string> columns() const = 0;
+  virtual void control(const PeriodTick& tick) = 0;
+  virtual void record(std::span<double> row) const = 0;
+  virtual void advance(const PeriodTick& tick) = 0;
+  virtual void finish(const CsvTable& timeseries, RunResult& result) = 0;
+};
+
+// A kind's section of summary.json: text attributes, flags and numbers (without the prefix
+// the kind's summary keys carry).
+struct SummarySection {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> text;
+  std::vector<std::pair<std::string, bool>> flags;
+  std::map<std::string, double> values;
+};
+
+class RunKind {
+ public:
+  RunKind() = default;
+  RunKind(const RunKind&) = delete;
+  RunKind& operator=(const RunKind&) = delete;
+  RunKind(RunKind&&) = delete;
+  RunKind& operator=(RunKind&&) = delete;
+  virtual ~RunKind() = default;
+
+  virtual const char* name() const = 0;
+  // One line of what the scenario runs, for `antsm check`.
+  virtual std::string describe(const Scenario& sc) const = 0;
+  virtual std::unique_ptr<Run> build(const Scenario& sc, const BusTapFactory& taps) const = 0;
+  // The kind's summary keys ("teleop.error.mean" -> value), beside the common ones.
+  virtual void add_values(const RunResult& r, std::map<std::string, double>& v) const = 0;
+  virtual SummarySection summary_section(const RunResult& r) const = 0;
+  virtual std::string report(const Scenario& sc, const RunResult& r, bool with_plots) const = 0;
+  virtual void plots(const Scenario& sc, const std::vector<std::string>& columns,
+                     const std::filesystem::path& dir) const = 0;
+};
+
+// The kind table: the kind of sc (by kind_name(sc)), or the one registered as name.
+const RunKind& kind_of(const Scenario& sc);
+const RunKind* find_kind(const std::string& name);
+
+}  // namespace antsm::sil
