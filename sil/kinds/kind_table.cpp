@@ -1,9 +1,6 @@
 // The kind table: every kind of run the SIL has, by name (sil/sim/run_kind.hpp). A scenario's
 // kind is the kind of its RunSpec (scenario.hpp): [leader] with [controller], [teleop] or
 // [smms].
-#include "sil/kinds/consensus/consensus_kind.hpp"
-#include "sil/kinds/smms/smms_kind.hpp"
-#include "sil/kinds/teleop/teleop_kind.hpp"
 #include "sil/sim/run_kind.hpp"
 
 #include <array>
@@ -14,15 +11,17 @@ namespace antsm::sil {
 
 namespace {
 
-const ConsensusKind kConsensus;
-const TeleopKind kTeleop;
-const SmmsKind kSmms;
-const std::array<const RunKind*, 3> kKinds{&kConsensus, &kTeleop, &kSmms};
+const std::array<const RunKind*, 3>& kinds() {
+  static const std::array<const RunKind*, 3> k{&registered_kind<ConsensusSpec>(),
+                                               &registered_kind<TeleopSpec>(),
+                                               &registered_kind<SmmsSpec>()};
+  return k;
+}
 
 }  // namespace
 
 const RunKind* find_kind(const std::string& name) {
-  for (const RunKind* k : kKinds) {
+  for (const RunKind* k : kinds()) {
     if (name == k->name()) {
       return k;
     }

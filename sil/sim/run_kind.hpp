@@ -4,7 +4,7 @@
 // its summary keys, its section of summary.json, its report and its plots. The kinds are
 // registered by name in one table (sil/kinds/kind_table.cpp); no caller branches on a kind.
 // Adding a kind: a spec in RunSpec (scenario.hpp), a result in KindResult (run_result.hpp),
-// a Run and a RunKind, and a row in the table.
+// a Run, the members of KindOf<Spec>, and a row in the table.
 #pragma once
 
 #include "sil/report/csv_table.hpp"
@@ -24,11 +24,11 @@
 namespace antsm::sil {
 
 // One run of a kind, period by period (the engine's loop, simulation.cpp):
-//   control(tick)   deliver the packets due, run every arm's controller, publish, accumulate
-//                   the metrics window;
-//   record(row)     the time-series row of this instant, in the order of columns();
-//   advance(tick)   the plants over [t_k, t_k + T];
-//   finish(...)     the figures, once, after the last period.
+//   control(tick, row)  deliver the packets due, run every arm's controller, publish,
+//                       accumulate the metrics window; on record periods (row not empty) the
+//                       time-series row of this instant, in the order of columns();
+//   advance(tick)       the plants over [t_k, t_k + T];
+//   finish(...)         the figures, once, after the last period.
 class Run {
  public:
   Run() = default;
@@ -39,8 +39,7 @@ class Run {
   virtual ~Run() = default;
 
   virtual std::vector<std::string> columns() const = 0;
-  virtual void control(const PeriodTick& tick) = 0;
-  virtual void record(std::span<double> row) const = 0;
+  virtual void control(const PeriodTick& tick, std::span<double> row) = 0;
   virtual void advance(const PeriodTick& tick) = 0;
   virtual void finish(const CsvTable& timeseries, RunResult& result) = 0;
 };
@@ -74,6 +73,31 @@ class RunKind {
   virtual void plots(const Scenario& sc, const std::vector<std::string>& columns,
                      const std::filesystem::path& dir) const = 0;
 };
+
+// The kind of run of a RunSpec alternative: each kind (sil/kinds/<kind>/<kind>_kind.cpp)
+// defines these members for its Spec; the kind table instantiates one of each.
+template <typename Spec>
+class KindOf final : public RunKind {
+ public:
+  const char* name() const override { return Spec::kKind; }
+  std::string describe(const Scenario& sc) const override;
+  std::unique_ptr<Run> build(const Scenario& sc, const BusTapFactory& taps) const override;
+  void add_values(const RunResult& r, std::map<std::string, double>& v) const override;
+  SummarySection summary_section(const RunResult& r) const override;
+  std::string report(const Scenario& sc, const RunResult& r, bool with_plots) const override;
+  void plots(const Scenario& sc, const std::vector<std::string>& columns,
+             const std::filesystem::path& dir) const override;
+};
+
+// The kind object of each Spec, defined in its kind's file after the members above.
+template <typename Spec>
+const RunKind& registered_kind();
+template <>
+const RunKind& registered_kind<ConsensusSpec>();
+template <>
+const RunKind& registered_kind<TeleopSpec>();
+template <>
+const RunKind& registered_kind<SmmsSpec>();
 
 // The kind table: the kind of sc (by kind_name(sc)), or the one registered as name.
 const RunKind& kind_of(const Scenario& sc);

@@ -15,6 +15,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -63,6 +64,21 @@ struct LinkResult {
   std::uint64_t rejected = 0;  // packets the receiver's inbox refused
   double max_age_s = 0.0;      // largest equivalent delay (3.34) seen by the controller
 };
+
+// A link's figures: what its channel did and what the receiving inbox made of it.
+template <typename Inbox>
+LinkResult link_result(std::string from, std::string to, double weight, const ChannelStats& stats,
+                       const Inbox& inbox, double max_age_s) {
+  LinkResult l;
+  l.from = std::move(from);
+  l.to = std::move(to);
+  l.weight = weight;
+  l.stats = stats;
+  l.stale = inbox.counters().stale;
+  l.rejected = inbox.counters().rejected;
+  l.max_age_s = max_age_s;
+  return l;
+}
 
 using KindResult = std::variant<ConsensusResult, TeleopResult, SmmsResult>;
 

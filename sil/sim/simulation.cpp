@@ -17,9 +17,8 @@ void Simulation::run(const std::function<void(double)>& progress) {
   run_periods(
       sc_, progress, result_,
       [this](const PeriodTick& p) {
-        run_->control(p);
+        run_->control(p, p.record ? std::span<double>(row_) : std::span<double>());
         if (p.record) {
-          run_->record(row_);
           table_.append(row_);
         }
       },

@@ -1,7 +1,7 @@
 // The consensus kind (chapters 4-5): its run (consensus_run.hpp), its report page (tracking
 // errors, the §4.3 estimation and selection, the CAN buses, the graph and its links) and its
 // plots.
-#include "sil/kinds/consensus/consensus_kind.hpp"
+#include "sil/sim/run_kind.hpp"
 
 #include "sil/kinds/consensus/consensus_run.hpp"
 #include "sil/report/plotter.hpp"
@@ -126,7 +126,8 @@ void write_estimation_plots(const Scenario& sc, const Columns& cols, const std::
 
 }  // namespace
 
-std::string ConsensusKind::describe(const Scenario& sc) const {
+template <>
+std::string KindOf<ConsensusSpec>::describe(const Scenario& sc) const {
   const Graph g(sc.network.adjacency, sc.network.leader_weights);
   const GraphReport r = g.report();
   return std::string("graph: leader globally reachable, followers ") +
@@ -135,15 +136,18 @@ std::string ConsensusKind::describe(const Scenario& sc) const {
          " connected, " + (r.followers_balanced ? "balanced" : "unbalanced");
 }
 
-std::unique_ptr<Run> ConsensusKind::build(const Scenario& sc, const BusTapFactory& taps) const {
+template <>
+std::unique_ptr<Run> KindOf<ConsensusSpec>::build(const Scenario& sc, const BusTapFactory& taps) const {
   return std::make_unique<ConsensusRun>(sc, taps);
 }
 
-void ConsensusKind::add_values(const RunResult& /*r*/, std::map<std::string, double>& /*v*/) const {
+template <>
+void KindOf<ConsensusSpec>::add_values(const RunResult& /*r*/, std::map<std::string, double>& /*v*/) const {
   // Every figure of a consensus run is an agent's or a link's (the common keys).
 }
 
-SummarySection ConsensusKind::summary_section(const RunResult& r) const {
+template <>
+SummarySection KindOf<ConsensusSpec>::summary_section(const RunResult& r) const {
   const GraphReport& g = result_of<ConsensusResult>(r).graph;
   SummarySection s;
   s.name = "graph";
@@ -154,7 +158,8 @@ SummarySection ConsensusKind::summary_section(const RunResult& r) const {
   return s;
 }
 
-std::string ConsensusKind::report(const Scenario& sc, const RunResult& r, bool with_plots) const {
+template <>
+std::string KindOf<ConsensusSpec>::report(const Scenario& sc, const RunResult& r, bool with_plots) const {
   const GraphReport& g = result_of<ConsensusResult>(r).graph;
   std::ostringstream m;
   write_page_head(m, sc, r, "");
@@ -182,7 +187,8 @@ std::string ConsensusKind::report(const Scenario& sc, const RunResult& r, bool w
   return m.str();
 }
 
-void ConsensusKind::plots(const Scenario& sc, const Columns& cols,
+template <>
+void KindOf<ConsensusSpec>::plots(const Scenario& sc, const Columns& cols,
                           const std::filesystem::path& dir) const {
   std::vector<PlotPanel> tracking;
   for (const char* axis : {"x", "y", "z"}) {
@@ -200,6 +206,12 @@ void ConsensusKind::plots(const Scenario& sc, const Columns& cols,
       csv, dir / "network.png", sc.name + ": equivalent delay (3.34) and losses",
       {{"age [ms]", with_suffix(cols, "_age_ms")}, {"lost", with_suffix(cols, "_lost")}});
   write_estimation_plots(sc, cols, csv, dir);
+}
+
+template <>
+const RunKind& registered_kind<ConsensusSpec>() {
+  static const KindOf<ConsensusSpec> kind;
+  return kind;
 }
 
 }  // namespace antsm::sil

@@ -51,16 +51,6 @@ std::unique_ptr<ConsensusAgentBase> make_agent(const Scenario& sc, const ArmSpec
 
 }  // namespace
 
-struct ConsensusRun::Window {
-  std::vector<std::vector<double>> errors;  // per agent, samples in the metrics window
-  std::vector<std::vector<double>> orientation_errors;
-  std::vector<std::vector<double>> energy_indexes;
-  std::vector<std::vector<double>> errors_x;
-  std::vector<double> velocity_error_sq;  // per agent, sum over the window
-  std::vector<double> selected_sum;
-  std::vector<std::size_t> samples;
-  std::vector<double> initial_error;
-};
 
 ConsensusRun::ConsensusRun(const Scenario& sc, const BusTapFactory& taps)
     : sc_(sc),
@@ -72,8 +62,7 @@ ConsensusRun::ConsensusRun(const Scenario& sc, const BusTapFactory& taps)
       adaptive_(controller_.kind == ControllerKind::kAdaptiveNtsm),
       estimating_(controller_.estimator.enabled),
       energy_(!controller_.energy.damping.empty()),
-      selecting_(controller_.selection.enabled),
-      window_(std::make_unique<Window>()) {
+      selecting_(controller_.selection.enabled) {
   for (std::size_t i = 0; i < sc.arms.size(); ++i) {
     std::vector<InLink> in = links_into(graph_, static_cast<int>(i));
     const auto neighbours =
@@ -91,7 +80,7 @@ ConsensusRun::ConsensusRun(const Scenario& sc, const BusTapFactory& taps)
   }
   packets_.resize(outboxes_.size());
   build_links();
-  Window& w = *window_;
+  Window& w = window_;
   const std::size_t n = agents_.size();
   w.errors.resize(n);
   w.orientation_errors.resize(n);
@@ -109,8 +98,6 @@ ConsensusRun::ConsensusRun(const Scenario& sc, const BusTapFactory& taps)
   }
   agent_results_.resize(n);
 }
-
-ConsensusRun::~ConsensusRun() = default;
 
 void ConsensusRun::build_links() {
   const std::size_t capacity = channel_capacity(sc_);
@@ -132,7 +119,7 @@ void ConsensusRun::build_links() {
 }
 
 // Steps 1-4 of a control period (consensus_run.hpp); the plants advance in advance().
-void ConsensusRun::control(const PeriodTick& tick) {
+void ConsensusRun::control(const PeriodTick& tick, std::span<double> row) {
   now_ = tick.now;
   for (auto& link : links_) {
     Link& l = *link;
@@ -159,6 +146,9 @@ void ConsensusRun::control(const PeriodTick& tick) {
     }
   }
   accumulate(tick.t_s, tick.record);
+  if (!row.empty()) {
+    record(row);
+  }
 }
 
 void ConsensusRun::advance(const PeriodTick& tick) {
@@ -172,7 +162,7 @@ void ConsensusRun::advance(const PeriodTick& tick) {
 // Statistics are taken on the record grid (output.record_period_s), as the thesis's "4000
 // data" per dataset; maxima and the convergence time on every control step.
 void ConsensusRun::accumulate(double t, bool sample) {
-  Window& w = *window_;
+  Window& w = window_;
   const Vec3 p0 = leader_state_.position();
   if (w.initial_error.empty()) {
     for (const auto& a : agents_) {
@@ -211,19 +201,14 @@ void ConsensusRun::accumulate(double t, bool sample) {
 
 void ConsensusRun::finish(const CsvTable& timeseries, RunResult& result) {
   for (const auto& l : links_) {
-    const auto& inbox = agents_[static_cast<std::size_t>(l->to)]->inbox(l->inbox);
-    LinkResult lr;
-    lr.from = l->from < 0 ? "leader" : sc_.arms[static_cast<std::size_t>(l->from)].name;
-    lr.to = sc_.arms[static_cast<std::size_t>(l->to)].name;
-    lr.weight = l->from < 0 ? graph_.b(l->to) : graph_.a(l->to, l->from);
-    lr.stats = l->channel.stats();
-    lr.stale = inbox.counters().stale;
-    lr.rejected = inbox.counters().rejected;
-    lr.max_age_s = l->max_age_s;
-    result.links.push_back(lr);
+    result.links.push_back(link_result(
+        l->from < 0 ? "leader" : sc_.arms[static_cast<std::size_t>(l->from)].name,
+        sc_.arms[static_cast<std::size_t>(l->to)].name,
+        l->from < 0 ? graph_.b(l->to) : graph_.a(l->to, l->from), l->channel.stats(),
+        agents_[static_cast<std::size_t>(l->to)]->inbox(l->inbox), l->max_age_s));
   }
   std::vector<double> pooled;
-  for (const auto& e : window_->errors) {
+  for (const auto& e : window_.errors) {
     pooled.insert(pooled.end(), e.begin(), e.end());
   }
   result.pooled_error = box_stats(pooled);
@@ -235,7 +220,7 @@ void ConsensusRun::finish(const CsvTable& timeseries, RunResult& result) {
 }
 
 void ConsensusRun::finish_agent(std::size_t i, const CsvTable& table, RunResult& result) const {
-  const Window& w = *window_;
+  const Window& w = window_;
   AgentResult& r = result.agents[i];
   const ConsensusAgentBase& a = *agents_[i];
   r.name = sc_.arms[i].name;

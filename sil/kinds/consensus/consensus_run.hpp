@@ -28,11 +28,9 @@ namespace antsm::sil {
 class ConsensusRun final : public Run {
  public:
   ConsensusRun(const Scenario& sc, const BusTapFactory& taps);
-  ~ConsensusRun() override;
 
   std::vector<std::string> columns() const override;
-  void control(const PeriodTick& tick) override;
-  void record(std::span<double> row) const override;
+  void control(const PeriodTick& tick, std::span<double> row) override;
   void advance(const PeriodTick& tick) override;
   void finish(const CsvTable& timeseries, RunResult& result) override;
 
@@ -46,7 +44,19 @@ class ConsensusRun final : public Run {
     double max_age_s = 0.0;
     int ordinal = -1;  // index among the receiving agent's neighbour links (-1: the leader)
   };
-  struct Window;  // the metrics window's samples
+  // The metrics window's samples.
+  struct Window {
+    std::vector<std::vector<double>> errors;  // per agent, samples in the metrics window
+    std::vector<std::vector<double>> orientation_errors;
+    std::vector<std::vector<double>> energy_indexes;
+    std::vector<std::vector<double>> errors_x;
+    std::vector<double> velocity_error_sq;  // per agent, sum over the window
+    std::vector<double> selected_sum;
+    std::vector<std::size_t> samples;
+    std::vector<double> initial_error;
+  };
+
+  void record(std::span<double> row) const;
 
   void build_links();
   void add_estimation_columns(std::vector<std::string>& cols, const std::string& p, int n) const;
@@ -71,7 +81,7 @@ class ConsensusRun final : public Run {
   bool estimating_ = false;    // the §4.3 estimator internals
   bool energy_ = false;        // energy indexes
   bool selecting_ = false;     // selection indexes per link
-  std::unique_ptr<Window> window_;
+  Window window_;
   std::vector<AgentResult> agent_results_;
 };
 

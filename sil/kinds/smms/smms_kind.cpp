@@ -1,6 +1,6 @@
 // The single-master-multiple-slave kind (chapter 7): its run (smms_run.hpp), its summary keys
 // "smms.*", its report page (smms_report.cpp) and the plots of Figs. 7.4-7.13.
-#include "sil/kinds/smms/smms_kind.hpp"
+#include "sil/sim/run_kind.hpp"
 
 #include "sil/kinds/smms/smms_report.hpp"
 #include "sil/kinds/smms/smms_run.hpp"
@@ -97,17 +97,20 @@ std::vector<PlotSpec> plot_specs(const std::string& n) {
 
 }  // namespace
 
-std::string SmmsKind::describe(const Scenario& sc) const {
+template <>
+std::string KindOf<SmmsSpec>::describe(const Scenario& sc) const {
   const SmmsSpec& s = spec_of<SmmsSpec>(sc);
   return "single master, cooperating slaves: master " + s.master + ", leader " + s.leader +
          ", follower " + s.follower;
 }
 
-std::unique_ptr<Run> SmmsKind::build(const Scenario& sc, const BusTapFactory& taps) const {
+template <>
+std::unique_ptr<Run> KindOf<SmmsSpec>::build(const Scenario& sc, const BusTapFactory& taps) const {
   return std::make_unique<SmmsRun>(sc, taps);
 }
 
-void SmmsKind::add_values(const RunResult& r, std::map<std::string, double>& v) const {
+template <>
+void KindOf<SmmsSpec>::add_values(const RunResult& r, std::map<std::string, double>& v) const {
   const SmmsResult& s = result_of<SmmsResult>(r);
   put_components(v, "smms.object_wrench", s.object_wrench_mean, kWrench);
   put_components(v, "smms.leader_wrench", s.leader_wrench_mean, kWrench);
@@ -157,7 +160,8 @@ void SmmsKind::add_values(const RunResult& r, std::map<std::string, double>& v) 
   }
 }
 
-SummarySection SmmsKind::summary_section(const RunResult& r) const {
+template <>
+SummarySection KindOf<SmmsSpec>::summary_section(const RunResult& r) const {
   const SmmsResult& t = result_of<SmmsResult>(r);
   SummarySection s;
   s.name = "smms";
@@ -170,7 +174,8 @@ SummarySection SmmsKind::summary_section(const RunResult& r) const {
   return s;
 }
 
-std::string SmmsKind::report(const Scenario& sc, const RunResult& r, bool with_plots) const {
+template <>
+std::string KindOf<SmmsSpec>::report(const Scenario& sc, const RunResult& r, bool with_plots) const {
   std::ostringstream m;
   write_page_head(m, sc, r, "single master, two cooperating slaves");
   write_smms_sections(m, sc, r);
@@ -188,12 +193,19 @@ std::string SmmsKind::report(const Scenario& sc, const RunResult& r, bool with_p
   return m.str();
 }
 
-void SmmsKind::plots(const Scenario& sc, const std::vector<std::string>& /*columns*/,
+template <>
+void KindOf<SmmsSpec>::plots(const Scenario& sc, const std::vector<std::string>& /*columns*/,
                      const std::filesystem::path& dir) const {
   const std::string csv = (dir / "timeseries.csv").string();
   for (const auto& p : plot_specs(sc.name)) {
     plot_timeseries(csv, dir / p.file, p.title, p.panels);
   }
+}
+
+template <>
+const RunKind& registered_kind<SmmsSpec>() {
+  static const KindOf<SmmsSpec> kind;
+  return kind;
 }
 
 }  // namespace antsm::sil

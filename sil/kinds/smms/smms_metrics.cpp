@@ -2,7 +2,6 @@
 // SmmsResult (smms_run.hpp lists the columns).
 #include "firmware/control/smms/pose_error.hpp"
 #include "sil/kinds/smms/smms_run.hpp"
-#include "sil/kinds/smms/smms_window.hpp"
 
 #include <algorithm>
 #include <initializer_list>
@@ -19,7 +18,7 @@ double ratio(const Vec3& tau_abs_max, const Vec3& limit) {
 
 }  // namespace
 
-SmmsRun::Window::Window(const Scenario& sc) {
+SmmsWindow::SmmsWindow(const Scenario& sc) {
   // The window's samples are reserved here: the control periods allocate nothing.
   const auto n =
       static_cast<std::size_t>((sc.metrics_to_s - sc.metrics_from_s) / sc.control_period_s) + 2;
@@ -33,7 +32,7 @@ SmmsRun::Window::Window(const Scenario& sc) {
 }
 
 void SmmsRun::accumulate(bool in_window) {
-  Window& w = *window_;
+  SmmsWindow& w = window_;
   const auto age = [&](const auto& inbox, double& worst) {
     if (inbox.has_value()) {
       worst = std::max(worst, to_seconds(inbox.age(now_)));
@@ -178,7 +177,7 @@ void SmmsRun::record(std::span<double> row) const {
 }
 
 void SmmsRun::finish(const CsvTable& /*timeseries*/, RunResult& result) {
-  const Window& w = *window_;
+  const SmmsWindow& w = window_;
   SmmsResult s;
   s.master = spec_.master;
   s.leader = spec_.leader;
@@ -237,22 +236,11 @@ void SmmsRun::finish(const CsvTable& /*timeseries*/, RunResult& result) {
   }
   result.agents[0].convergence_s = w.master_converged;
   result.agents[1].convergence_s = w.object_converged;
-  const auto link = [](const std::string& from, const std::string& to, const ChannelStats& stats,
-                       const auto& inbox, double age) {
-    LinkResult l;
-    l.from = from;
-    l.to = to;
-    l.weight = 1.0;
-    l.stats = stats;
-    l.stale = inbox.counters().stale;
-    l.rejected = inbox.counters().rejected;
-    l.max_age_s = age;
-    return l;
-  };
   result.links = {
-      link(s.master, s.leader, to_leader_.stats(), leader_.inbox(), w.max_age_m0),
-      link(s.leader, s.master, to_master_.stats(), master_.inbox(), w.max_age_0m),
-      link(s.leader, s.follower, to_follower_.stats(), follower_.inbox(), w.max_age_i0)};
+      link_result(s.master, s.leader, 1.0, to_leader_.stats(), leader_.inbox(), w.max_age_m0),
+      link_result(s.leader, s.master, 1.0, to_master_.stats(), master_.inbox(), w.max_age_0m),
+      link_result(s.leader, s.follower, 1.0, to_follower_.stats(), follower_.inbox(),
+                  w.max_age_i0)};
   result.pooled_error = result.agents[1].error;
   result.detail = s;
 }

@@ -1,7 +1,6 @@
 #include "sil/kinds/smms/smms_run.hpp"
 
 #include "sil/common/random.hpp"
-#include "sil/kinds/smms/smms_window.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -70,7 +69,7 @@ SmmsRun::SmmsRun(const Scenario& sc, const BusTapFactory& taps)
       human_(arm_named(sc, spec_.master).human_force),
       desired_(spec_.desired_joints),
       stiffness_{spec_.contact_force_stiffness, spec_.contact_torque_stiffness},
-      window_(std::make_unique<Window>(sc)) {
+      window_(sc) {
   // Each slave carries its share zeta_i m_O of the object inside its integrator.
   const Vec3 g(0.0, 0.0, -spec_.gravity);
   leader_arm_.set_payload(cooperation_.payload(0),
@@ -78,8 +77,6 @@ SmmsRun::SmmsRun(const Scenario& sc, const BusTapFactory& taps)
   follower_arm_.set_payload(cooperation_.payload(1),
                             cooperation_.bases[1].rotation().transpose() * g);
 }
-
-SmmsRun::~SmmsRun() = default;
 
 cs::TaskMotion SmmsRun::true_motion(const Arm& arm, int base) const {
   const PhantomOmni omni;
@@ -124,7 +121,7 @@ void SmmsRun::operator_input(double t) {
   master_.set_operator(h_h_, q, qd, qdd);
 }
 
-void SmmsRun::control(const PeriodTick& tick) {
+void SmmsRun::control(const PeriodTick& tick, std::span<double> row) {
   now_ = tick.now;
   InboxDelivery<protocol::SmmsMotionMessage> at_leader(leader_.inbox());
   InboxDelivery<protocol::SmmsWrenchMessage> at_master(master_.inbox());
@@ -149,10 +146,13 @@ void SmmsRun::control(const PeriodTick& tick) {
     to_follower_.send(tick.now, encode_for_wire(leader_out_, tick.now, leader_.forward()));
   }
   accumulate(tick.in_window);
+  if (!row.empty()) {
+    record(row);
+  }
 }
 
 void SmmsRun::advance(const PeriodTick& tick) {
-  Window& w = *window_;
+  SmmsWindow& w = window_;
   const double dt = sc_.control_period_s;
   master_arm_.set_external_wrench(h_h_.head<3>(), h_h_.tail<3>());
   const Vec6 l = cooperation_.bases[0].wrench_to_local(torque_load(load_[0]));

@@ -31,6 +31,7 @@
 
 #include "firmware/control/smms/internal_wrench.hpp"
 #include "sil/kinds/smms/smms_setup.hpp"
+#include "sil/kinds/smms/smms_window.hpp"
 #include "sil/net/agent_wire.hpp"
 #include "sil/sim/run_kind.hpp"
 #include "sil/sim/sim_arm.hpp"
@@ -44,16 +45,14 @@ namespace antsm::sil {
 class SmmsRun final : public Run {
  public:
   SmmsRun(const Scenario& sc, const BusTapFactory& taps);
-  ~SmmsRun() override;
 
   std::vector<std::string> columns() const override;
-  void control(const PeriodTick& tick) override;
-  void record(std::span<double> row) const override;
+  void control(const PeriodTick& tick, std::span<double> row) override;
   void advance(const PeriodTick& tick) override;
   void finish(const CsvTable& timeseries, RunResult& result) override;
 
  private:
-  struct Window;
+  void record(std::span<double> row) const;
   static constexpr int kSlaves = control::smms::kCooperatingSlaves;
   using Arm = SimArm<RatedOmni>;
 
@@ -87,7 +86,7 @@ class SmmsRun final : public Run {
   control::smms::PerArm<Vec6, kSlaves> load_ = control::smms::filled<Vec6, kSlaves>(Vec6::Zero());
   control::smms::InternalWrench<kSlaves> internal_{};
   double squeeze_ = 0.0;
-  std::unique_ptr<Window> window_;
+  SmmsWindow window_;
 };
 
 }  // namespace antsm::sil

@@ -1,8 +1,9 @@
-// The metrics window of a chapter-7 run (smms_run.hpp): the samples and running sums that
-// finish() turns into SmmsResult.
+// The metrics window of a chapter-7 run (smms_run.hpp): the samples, running sums and
+// run-long maxima that SmmsRun::finish() turns into SmmsResult.
 #pragma once
 
-#include "sil/kinds/smms/smms_run.hpp"
+#include "firmware/math/types.hpp"
+#include "sil/scenario/scenario.hpp"
 
 #include <array>
 #include <cmath>
@@ -38,8 +39,8 @@ struct Moments {
   }
 };
 
-struct SmmsRun::Window {
-  explicit Window(const Scenario& sc);
+struct SmmsWindow {
+  explicit SmmsWindow(const Scenario& sc);
 
   Samples master_p;
   Samples master_o;

@@ -1,6 +1,6 @@
 // The teleoperation kind (chapter 6): its run (teleop_run.hpp), its summary keys "teleop.*",
 // its report page with the Table 6.2 row and the force prediction of Fig. 6.7, and its plots.
-#include "sil/kinds/teleop/teleop_kind.hpp"
+#include "sil/sim/run_kind.hpp"
 
 #include "sil/kinds/teleop/teleop_run.hpp"
 #include "sil/report/plotter.hpp"
@@ -118,17 +118,20 @@ void write_force_and_torques(std::ostream& m, const RunResult& r, const TeleopRe
 
 }  // namespace
 
-std::string TeleopKind::describe(const Scenario& sc) const {
+template <>
+std::string KindOf<TeleopSpec>::describe(const Scenario& sc) const {
   const TeleopSpec& t = spec_of<TeleopSpec>(sc);
   return std::string("teleoperation (") + name_of(t.scheme) + "): master " + t.master + ", slave " +
          t.slave;
 }
 
-std::unique_ptr<Run> TeleopKind::build(const Scenario& sc, const BusTapFactory& taps) const {
+template <>
+std::unique_ptr<Run> KindOf<TeleopSpec>::build(const Scenario& sc, const BusTapFactory& taps) const {
   return std::make_unique<TeleopRun>(sc, taps);
 }
 
-void TeleopKind::add_values(const RunResult& r, std::map<std::string, double>& v) const {
+template <>
+void KindOf<TeleopSpec>::add_values(const RunResult& r, std::map<std::string, double>& v) const {
   const TeleopResult& t = result_of<TeleopResult>(r);
   put_box(v, "teleop.error", t.error);
   if (t.master_error.n > 0) {
@@ -158,7 +161,8 @@ void TeleopKind::add_values(const RunResult& r, std::map<std::string, double>& v
   v["teleop.condition.holds_corrected"] = t.condition.mixed_feedback_better ? 1.0 : 0.0;
 }
 
-SummarySection TeleopKind::summary_section(const RunResult& r) const {
+template <>
+SummarySection KindOf<TeleopSpec>::summary_section(const RunResult& r) const {
   const TeleopResult& t = result_of<TeleopResult>(r);
   SummarySection s;
   s.name = "teleop";
@@ -171,7 +175,8 @@ SummarySection TeleopKind::summary_section(const RunResult& r) const {
   return s;
 }
 
-std::string TeleopKind::report(const Scenario& sc, const RunResult& r, bool with_plots) const {
+template <>
+std::string KindOf<TeleopSpec>::report(const Scenario& sc, const RunResult& r, bool with_plots) const {
   const TeleopResult& t = result_of<TeleopResult>(r);
   std::ostringstream m;
   write_page_head(m, sc, r, t.scheme);
@@ -190,7 +195,8 @@ std::string TeleopKind::report(const Scenario& sc, const RunResult& r, bool with
   return m.str();
 }
 
-void TeleopKind::plots(const Scenario& sc, const std::vector<std::string>& /*columns*/,
+template <>
+void KindOf<TeleopSpec>::plots(const Scenario& sc, const std::vector<std::string>& /*columns*/,
                        const std::filesystem::path& dir) const {
   const std::string& m = spec_of<TeleopSpec>(sc).master;
   const std::string& s = spec_of<TeleopSpec>(sc).slave;
@@ -214,6 +220,12 @@ void TeleopKind::plots(const Scenario& sc, const std::vector<std::string>& /*col
   plot_timeseries(csv, dir / "torques.png", sc.name + ": joint torques",
                   {{m + " [N m]", {m + "_tau1", m + "_tau2", m + "_tau3"}},
                    {s + " [N m]", {s + "_tau1", s + "_tau2", s + "_tau3"}}});
+}
+
+template <>
+const RunKind& registered_kind<TeleopSpec>() {
+  static const KindOf<TeleopSpec> kind;
+  return kind;
 }
 
 }  // namespace antsm::sil

@@ -42,30 +42,6 @@ Vec3 human_force(const std::vector<Expression>& h, double t) {
 
 }  // namespace
 
-struct TeleopRun::Window {
-  std::vector<double> error_components;   // x_s - x_m, pooled over x, y, z
-  std::vector<double> master_components;  // x_m - x_r
-  std::vector<double> error_norms;
-  std::vector<double> master_norms;
-  std::vector<double> force_errors;
-  Vec3 motion_sum = Vec3::Zero();  // x_m
-  Vec3 motion_sq = Vec3::Zero();
-  Vec3 error_sum = Vec3::Zero();
-  Vec3 error_sq = Vec3::Zero();
-  std::size_t samples = 0;
-  double saturated_master = 0.0;
-  double saturated_slave = 0.0;
-  std::uint64_t rejected_master = 0;
-  std::uint64_t rejected_slave = 0;
-  Vec3 max_tau_master = Vec3::Zero();
-  Vec3 max_tau_slave = Vec3::Zero();
-  double max_age_t1 = 0.0;
-  double max_age_t2 = 0.0;
-  double b_sd_max = 0.0;
-  double b_a_max = 0.0;
-  bool master_diverged = false;
-  bool slave_diverged = false;
-};
 
 TeleopRun::TeleopRun(const Scenario& sc, const BusTapFactory& taps)
     : sc_(sc),
@@ -82,19 +58,16 @@ TeleopRun::TeleopRun(const Scenario& sc, const BusTapFactory& taps)
                 channel_capacity(sc)),
       to_master_(sc.network.delay, sc.network.loss, stream_seed(sc.seed, 1001),
                  channel_capacity(sc)),
-      human_(master_spec_.human_force),
-      window_(std::make_unique<Window>()) {
+      human_(master_spec_.human_force) {
   const auto samples =
       static_cast<std::size_t>((sc.metrics_to_s - sc.metrics_from_s) / sc.control_period_s) + 2;
-  Window& w = *window_;
+  Window& w = window_;
   w.error_components.reserve(3 * samples);
   w.master_components.reserve(3 * samples);
   w.error_norms.reserve(samples);
   w.master_norms.reserve(samples);
   w.force_errors.reserve(samples);
 }
-
-TeleopRun::~TeleopRun() = default;
 
 std::vector<std::string> TeleopRun::columns() const {
   const std::string& m = spec_.master;
@@ -126,8 +99,8 @@ std::vector<std::string> TeleopRun::columns() const {
   return cols;
 }
 
-void TeleopRun::control(const PeriodTick& tick) {
-  Window& w = *window_;
+void TeleopRun::control(const PeriodTick& tick, std::span<double> row) {
+  Window& w = window_;
   now_ = tick.now;
   InboxDelivery<protocol::TeleopMasterMessage> at_slave(slave_.inbox());
   InboxDelivery<protocol::TeleopSlaveMessage> at_master(master_.inbox());
@@ -157,10 +130,13 @@ void TeleopRun::control(const PeriodTick& tick) {
   if (tick.in_window) {
     accumulate();
   }
+  if (!row.empty()) {
+    record(row);
+  }
 }
 
 void TeleopRun::accumulate() {
-  Window& w = *window_;
+  Window& w = window_;
   const Vec3 xm = true_position(master_arm_);
   const Vec3 e = true_position(slave_arm_) - xm;
   for (int k = 0; k < 3; ++k) {
@@ -224,7 +200,7 @@ void TeleopRun::record(std::span<double> row) const {
 }
 
 void TeleopRun::advance(const PeriodTick& tick) {
-  Window& w = *window_;
+  Window& w = window_;
   const double dt = sc_.control_period_s;
   master_arm_.set_external_wrench(f_h_, Vec3::Zero());
   w.master_diverged = !master_arm_.advance(tick.t_s, dt) || w.master_diverged;
@@ -234,7 +210,7 @@ void TeleopRun::advance(const PeriodTick& tick) {
 }
 
 void TeleopRun::finish(const CsvTable& table, RunResult& result) {
-  const Window& w = *window_;
+  const Window& w = window_;
   TeleopResult tr;
   tr.scheme = name_of(spec_.scheme);
   tr.master = spec_.master;
@@ -299,21 +275,10 @@ void TeleopRun::finish(const CsvTable& table, RunResult& result) {
       }
     }
   }
-  const auto link = [&](const std::string& from, const std::string& to, const ChannelStats& st,
-                        const auto& inbox, double age) {
-    LinkResult l;
-    l.from = from;
-    l.to = to;
-    l.weight = 1.0;
-    l.stats = st;
-    l.stale = inbox.counters().stale;
-    l.rejected = inbox.counters().rejected;
-    l.max_age_s = age;
-    return l;
-  };
-  result.links = {
-      link(spec_.master, spec_.slave, to_slave_.stats(), slave_.inbox(), w.max_age_t1),
-      link(spec_.slave, spec_.master, to_master_.stats(), master_.inbox(), w.max_age_t2)};
+  result.links = {link_result(spec_.master, spec_.slave, 1.0, to_slave_.stats(), slave_.inbox(),
+                               w.max_age_t1),
+                   link_result(spec_.slave, spec_.master, 1.0, to_master_.stats(), master_.inbox(),
+                               w.max_age_t2)};
   result.pooled_error = s.error;
   result.detail = tr;
 }

@@ -33,16 +33,40 @@ namespace antsm::sil {
 class TeleopRun final : public Run {
  public:
   TeleopRun(const Scenario& sc, const BusTapFactory& taps);
-  ~TeleopRun() override;
 
   std::vector<std::string> columns() const override;
-  void control(const PeriodTick& tick) override;
-  void record(std::span<double> row) const override;
+  void control(const PeriodTick& tick, std::span<double> row) override;
   void advance(const PeriodTick& tick) override;
   void finish(const CsvTable& timeseries, RunResult& result) override;
 
  private:
-  struct Window;
+  // The metrics window and the run-long maxima.
+  struct Window {
+    std::vector<double> error_components;   // x_s - x_m, pooled over x, y, z
+    std::vector<double> master_components;  // x_m - x_r
+    std::vector<double> error_norms;
+    std::vector<double> master_norms;
+    std::vector<double> force_errors;
+    Vec3 motion_sum = Vec3::Zero();  // x_m
+    Vec3 motion_sq = Vec3::Zero();
+    Vec3 error_sum = Vec3::Zero();
+    Vec3 error_sq = Vec3::Zero();
+    std::size_t samples = 0;
+    double saturated_master = 0.0;
+    double saturated_slave = 0.0;
+    std::uint64_t rejected_master = 0;
+    std::uint64_t rejected_slave = 0;
+    Vec3 max_tau_master = Vec3::Zero();
+    Vec3 max_tau_slave = Vec3::Zero();
+    double max_age_t1 = 0.0;
+    double max_age_t2 = 0.0;
+    double b_sd_max = 0.0;
+    double b_a_max = 0.0;
+    bool master_diverged = false;
+    bool slave_diverged = false;
+  };
+
+  void record(std::span<double> row) const;
   void accumulate();
 
   const Scenario& sc_;
@@ -60,7 +84,7 @@ class TeleopRun final : public Run {
   std::vector<Expression> human_;
   Vec3 f_h_ = Vec3::Zero();
   TimeNs now_ = 0;
-  std::unique_ptr<Window> window_;
+  Window window_;
 };
 
 }  // namespace antsm::sil
