@@ -52,27 +52,38 @@ stage "configure host-release" cmake --preset host-release
 stage "build host step counts" cmake --build --preset host-release -j "$jobs" --target antsm_step_counts
 mkdir -p "$out"
 
-arm="$m7/toolchain/arm-controller.elf"
+# The arm controller, one image per law role (toolchain/images/arm_image.hpp).
+roles=(consensus teleop-master teleop-slave smms-leader smms-follower)
+arms=()
+for r in "${roles[@]}"; do arms+=("$m7/toolchain/arm-controller-$r.elf"); done
 joint="$m4/toolchain/joint-board.elf"
 tests="$m7/tests/target/m7-math-tests.elf"
 timing="$m7/tests/target/m7-step-timing.elf"
-check "no heap in the images" no_heap "$arm" "$joint" "$tests" "$timing"
+check "no heap in the images" no_heap "${arms[@]}" "$joint" "$tests" "$timing"
 # The node and law entry points, where the compiler kept them out of line.
 entry_points='(12control_step|8on_frame|7on_tick|9on_sample|4step)E'
-check "stack arm-controller" "$checks/check_stack.py" --elf "$arm" --build-dir "$m7" \
-  --budget 16384 --report "$entry_points" --json "$out/stack.arm-controller.json"
+for r in "${roles[@]}"; do
+  check "stack arm-controller-$r" "$checks/check_stack.py" --elf "$m7/toolchain/arm-controller-$r.elf" \
+    --build-dir "$m7" --budget 24576 --report "$entry_points" --json "$out/stack.arm-controller-$r.json"
+done
 check "stack joint-board" "$checks/check_stack.py" --elf "$joint" --build-dir "$m4" \
   --budget 4096 --report "$entry_points" --json "$out/stack.joint-board.json"
 check "stack per control step (M7)" "$checks/check_stack.py" --elf "$timing" --build-dir "$m7" \
-  --budget 16384 --report "$entry_points" --json "$out/stack.m7-step-timing.json"
+  --budget 24576 --report "$entry_points" --json "$out/stack.m7-step-timing.json"
 check "math tests on the M7 (QEMU)" "$checks/run_qemu.py" --machine mps2-an500 --elf "$tests" \
   --log "$out/m7-math-tests.log"
-check "arm-controller image (QEMU)" "$checks/run_qemu.py" --machine mps2-an500 --elf "$arm" \
-  --stack-json "$out/stack.arm-controller.json" --log "$out/arm-controller.log"
+for r in "${roles[@]}"; do
+  check "arm-controller-$r image (QEMU)" "$checks/run_qemu.py" --machine mps2-an500 \
+    --elf "$m7/toolchain/arm-controller-$r.elf" --stack-json "$out/stack.arm-controller-$r.json" \
+    --period-budget "arm-controller-$r" --json "$out/period.arm-controller-$r.json" \
+    --log "$out/arm-controller-$r.log"
+done
 check "joint-board image (QEMU)" "$checks/run_qemu.py" --machine mps2-an386 --elf "$joint" \
   --stack-json "$out/stack.joint-board.json" --log "$out/joint-board.log"
-check "size arm-controller" "$checks/check_size.py" --elf "$arm" --image arm-controller \
-  --json "$out/size.arm-controller.json"
+for r in "${roles[@]}"; do
+  check "size arm-controller-$r" "$checks/check_size.py" --elf "$m7/toolchain/arm-controller-$r.elf" \
+    --image "arm-controller-$r" --json "$out/size.arm-controller-$r.json"
+done
 check "size joint-board" "$checks/check_size.py" --elf "$joint" --image joint-board \
   --json "$out/size.joint-board.json"
 check "M7 step timing (QEMU -icount)" "$checks/wcet_campaign.py" --elf "$timing" \

@@ -44,7 +44,11 @@ function(antsm_add_target_image name)
 endfunction()
 
 if(ANTSM_TARGET_BOARD STREQUAL "mps2-an500")
-  antsm_add_target_image(arm-controller SOURCES images/arm_controller_main.cpp)
+  # The arm controller, one image per law role of the thesis (images/arm_image.hpp).
+  foreach(role consensus teleop_master teleop_slave smms_leader smms_follower)
+    string(REPLACE "_" "-" image "${role}")
+    antsm_add_target_image(arm-controller-${image} SOURCES images/arm_controller_${role}.cpp)
+  endforeach()
 elseif(ANTSM_TARGET_BOARD STREQUAL "mps2-an386")
   antsm_add_target_image(joint-board HEADERS_ONLY SOURCES images/joint_board_main.cpp)
 endif()

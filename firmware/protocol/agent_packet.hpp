@@ -26,7 +26,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
+#include <type_traits>
 
 namespace antsm::protocol {
 
@@ -67,13 +69,52 @@ enum class PacketError : std::uint8_t {
 };
 inline constexpr std::size_t kPacketErrorKinds = 12;
 
-constexpr std::uint32_t crc32(std::span<const std::uint8_t> bytes) {
-  std::uint32_t c = 0xFFFFFFFFU;
-  for (std::uint8_t b : bytes) {
-    c ^= b;
+namespace detail {
+
+// CRC-32 (reflected polynomial 0xEDB88320) four bytes at a time ("slicing by 4"): table k
+// holds the remainder of a byte followed by k zero bytes, 4 KiB of flash in all. A packet's
+// CRC costs about three instructions a byte on the Cortex-M7 instead of some forty bit by bit.
+using Crc32Tables = std::array<std::array<std::uint32_t, 256>, 4>;
+
+constexpr Crc32Tables crc32_tables() {
+  Crc32Tables t{};
+  for (std::uint32_t b = 0; b < 256; ++b) {
+    std::uint32_t c = b;
     for (int k = 0; k < 8; ++k) {
       c = (c & 1U) != 0 ? (c >> 1U) ^ 0xEDB88320U : c >> 1U;
     }
+    t[0][b] = c;
+  }
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    for (std::uint32_t b = 0; b < 256; ++b) {
+      t[k][b] = (t[k - 1][b] >> 8U) ^ t[0][t[k - 1][b] & 0xFFU];
+    }
+  }
+  return t;
+}
+inline constexpr Crc32Tables kCrc32Tables = crc32_tables();
+
+}  // namespace detail
+
+constexpr std::uint32_t crc32(std::span<const std::uint8_t> bytes) {
+  const auto& t = detail::kCrc32Tables;
+  std::uint32_t c = 0xFFFFFFFFU;
+  std::size_t at = 0;
+  for (; at + 4 <= bytes.size(); at += 4) {
+    std::uint32_t word = 0;
+    if (!std::is_constant_evaluated() && std::endian::native == std::endian::little) {
+      std::memcpy(&word, bytes.data() + at, sizeof word);  // one load, not four
+    } else {
+      word = static_cast<std::uint32_t>(bytes[at]) |
+             (static_cast<std::uint32_t>(bytes[at + 1]) << 8U) |
+             (static_cast<std::uint32_t>(bytes[at + 2]) << 16U) |
+             (static_cast<std::uint32_t>(bytes[at + 3]) << 24U);
+    }
+    c ^= word;
+    c = t[3][c & 0xFFU] ^ t[2][(c >> 8U) & 0xFFU] ^ t[1][(c >> 16U) & 0xFFU] ^ t[0][c >> 24U];
+  }
+  for (; at < bytes.size(); ++at) {
+    c = t[0][(c ^ bytes[at]) & 0xFFU] ^ (c >> 8U);
   }
   return ~c;
 }
@@ -93,7 +134,17 @@ class Writer {
       }
     }
   }
-  void operator()(const double& v) { u(std::bit_cast<std::uint64_t>(v), 8); }
+  void operator()(const double& v) {
+    // On a little-endian core the wire bytes are the value's own: one copy, not eight shifts.
+    if constexpr (std::endian::native == std::endian::little) {
+      if (at_ + sizeof v <= out_.size()) {
+        std::memcpy(out_.data() + at_, &v, sizeof v);
+        at_ += sizeof v;
+        return;
+      }
+    }
+    u(std::bit_cast<std::uint64_t>(v), 8);
+  }
   void operator()(const std::int64_t& v) { u(static_cast<std::uint64_t>(v), 8); }
   void operator()(const bool& v) { u(v ? 1U : 0U, 1); }
   template <int R, int C, int O, int MR, int MC>
@@ -125,6 +176,14 @@ class Reader {
     return v;
   }
   void operator()(double& v) {
+    if constexpr (std::endian::native == std::endian::little) {
+      if (at_ + sizeof v <= in_.size()) {
+        std::memcpy(&v, in_.data() + at_, sizeof v);
+        at_ += sizeof v;
+        finite_ = finite_ && std::isfinite(v);
+        return;
+      }
+    }
     v = std::bit_cast<double>(u(8));
     finite_ = finite_ && std::isfinite(v);
   }

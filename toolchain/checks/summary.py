@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The summary table of the target checks, from the JSON files the checks wrote.
 
-Usage: summary.py DIR   (DIR holds size.*.json, stack.*.json, wcet.json, host.json)
+Usage: summary.py DIR   (DIR holds size.*.json, stack.*.json, period.*.json, wcet.json,
+                        host.json)
 """
 import json
 import pathlib
@@ -53,12 +54,20 @@ def main():
         budget = f"{w['budget_percent']:.0f} %" if w.get("budget_percent") is not None else "-"
         print(f"  {n:<14} {h.get('host_ns', '-'):>8} {h.get('instructions', '-'):>10} "
               f"{w.get('worst', '-'):>9} {share:>14} {budget:>7} {stacks.get(n, '-'):>8}")
+    periods = [json.loads(p.read_text()) for p in sorted(d.glob("period.*.json"))]
+    if periods:
+        print("Arm-controller images: the control period (packets in, node + role, packets out), "
+              "worst over the self-test, QEMU -icount shift=0")
+        print(f"  {'image':<30} {'worst instr':>11} {'mean instr':>10} {'1 kHz @480MHz':>14} {'budget':>7}")
+        for p in periods:
+            print(f"  {p['image']:<30} {p['worst']:>11} {p['mean']:>10} {p['share_percent']:>12.2f} % "
+                  f"{p['budget_percent']:>5.0f} %")
     print("Images (flash, RAM incl. reserved stack, worst-case stack)")
-    print(f"  {'image':<16} {'flash B':>8} {'budget':>8} {'RAM B':>8} {'budget':>8} {'stack B':>8} {'reserved':>8}")
+    print(f"  {'image':<30} {'flash B':>8} {'budget':>8} {'RAM B':>8} {'budget':>8} {'stack B':>8} {'reserved':>8}")
     for s in sorted(d.glob("size.*.json")):
         z = json.loads(s.read_text())
         st = load(d, f"stack.{z['image']}.json") or {}
-        print(f"  {z['image']:<16} {z['flash']:>8} {z['flash_budget']:>8} {z['ram']:>8} "
+        print(f"  {z['image']:<30} {z['flash']:>8} {z['flash_budget']:>8} {z['ram']:>8} "
               f"{z['ram_budget']:>8} {st.get('total', '-'):>8} {st.get('budget', '-'):>8}")
     return 0
 

@@ -7,5 +7,5 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 1024K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 512K
 }
-__stack_size = 16K;
+__stack_size = 24K;
 INCLUDE sections.ld

@@ -82,19 +82,14 @@ class ConsensusRole {
 
   ConsensusRole(A model, Law law, const Config& c)
       : model_(std::move(model)), law_(std::move(law)), config_(c) {
-    for (int k = 0; k < c.link_count && k < kMaxConsensusLinks; ++k) {
-      inboxes_[static_cast<std::size_t>(k)] = Inbox(c.links[static_cast<std::size_t>(k)].sender);
-      diag_.neighbour_links += c.links[static_cast<std::size_t>(k)].leader ? 0 : 1;
-    }
-    if (c.estimator) {
-      estimator_.emplace(model_, *c.estimator);
-    }
-    if (c.energy) {
-      energy_.emplace(*c.energy);
-    }
-    if (c.selection) {
-      selector_.emplace(*c.selection);
-    }
+    set_up(c);
+  }
+  // The law built in place from law_args: a law with a pose history is too large for a
+  // target's stack, so an image never holds one as a temporary.
+  template <typename... LawArgs>
+  ConsensusRole(A model, const Config& c, std::in_place_t /*tag*/, LawArgs&&... law_args)
+      : model_(std::move(model)), law_(std::forward<LawArgs>(law_args)...), config_(c) {
+    set_up(c);
   }
 
   // The inbox of link k, in the order of the configuration's links.
@@ -179,6 +174,22 @@ class ConsensusRole {
     const auto tj = control::task_jacobian<A, 7>(model_, q, qd);
     return control::published_state<A>(model_.dynamics(q, qd), tj.pose, tj.pose_rate, tj.analytic,
                                        tj.analytic_dot, qd, tau_);
+  }
+
+  void set_up(const Config& c) {
+    for (int k = 0; k < c.link_count && k < kMaxConsensusLinks; ++k) {
+      inboxes_[static_cast<std::size_t>(k)] = Inbox(c.links[static_cast<std::size_t>(k)].sender);
+      diag_.neighbour_links += c.links[static_cast<std::size_t>(k)].leader ? 0 : 1;
+    }
+    if (c.estimator) {
+      estimator_.emplace(model_, *c.estimator);
+    }
+    if (c.energy) {
+      energy_.emplace(*c.energy);
+    }
+    if (c.selection) {
+      selector_.emplace(*c.selection);
+    }
   }
 
   A model_;

@@ -28,6 +28,12 @@ class SmmsFollowerRole {
   SmmsFollowerRole(const control::smms::Cooperation& cooperation,
                    control::smms::CooperativeNtsm<A> law, std::uint8_t leader)
       : cooperation_(cooperation), law_(std::move(law)), inbox_(leader) {}
+  // The law built in place from law_args (its pose history is too large for a target's
+  // stack).
+  template <typename... LawArgs>
+  SmmsFollowerRole(const control::smms::Cooperation& cooperation, std::uint8_t leader,
+                   std::in_place_t /*tag*/, LawArgs&&... law_args)
+      : cooperation_(cooperation), law_(std::forward<LawArgs>(law_args)...), inbox_(leader) {}
 
   Inbox& inbox() { return inbox_; }
   const Inbox& inbox() const { return inbox_; }

@@ -41,6 +41,19 @@ class SmmsLeaderRole {
         allocator_(std::move(allocator)),
         estimator_(std::move(estimator)),
         inbox_(master) {}
+  // The law built in place from law_args (its pose history is too large for a target's
+  // stack).
+  template <typename... LawArgs>
+  SmmsLeaderRole(A model, const control::smms::Cooperation& cooperation,
+                 control::smms::WrenchAllocation<kSlaves> allocator,
+                 control::smms::WrenchEstimator estimator, std::uint8_t master,
+                 std::in_place_t /*tag*/, LawArgs&&... law_args)
+      : model_(std::move(model)),
+        cooperation_(cooperation),
+        law_(std::forward<LawArgs>(law_args)...),
+        allocator_(std::move(allocator)),
+        estimator_(std::move(estimator)),
+        inbox_(master) {}
 
   Inbox& inbox() { return inbox_; }
   const Inbox& inbox() const { return inbox_; }
@@ -50,16 +63,12 @@ class SmmsLeaderRole {
   JointVector step(const JointSample<kDof>& s) {
     namespace cs = control::smms;
     const cs::Cooperation& c = cooperation_;
-    cs::TaskMotion local;
-    local.pose = model_.forward_kinematics(s.q).stacked();
-    local.twist = model_.geometric_jacobian(s.q) * s.qd;
-    const cs::TaskMotion self = base().to_world(local);
     TimeNs sent = s.now;
     if (inbox_.has_value()) {
       object_target_ = inbox_.message().motion;  // Remark 7.2: x_O = x_m(t - T_m0)
       sent = inbox_.latest().sent;
     } else if (!has_target_) {
-      object_target_ = cs::object_motion_from_arm<kSlaves>(c.grasp, 0, self);
+      object_target_ = cs::object_motion_from_arm<kSlaves>(c.grasp, 0, world_motion(s.q, s.qd));
       object_target_.twist.setZero();
       object_target_.accel.setZero();
     }
@@ -78,7 +87,13 @@ class SmmsLeaderRole {
     forward_.target = cs::grasp_motion<kSlaves>(c.grasp, 1, object_target_);
     forward_.wrench = allocation_.wrench[1];
     forward_.target_valid = true;
-    last_ = smms_step(law_.step(in));  // (7.27)-(7.31)
+    const auto out = law_.step(in);  // (7.27)-(7.31)
+    last_ = smms_step(out);
+    // The law's own pose and twist of this arm (its twist rate is not sent: zero).
+    cs::TaskMotion local;
+    local.pose = out.published.pose;
+    local.twist = out.published.twist;
+    const cs::TaskMotion self = base().to_world(local);
     forward_.leader = self;
     cs::estimate_wrench(estimator_, s.now, self, measured_);  // (7.4)-(7.6)
     wrench_.wrench = cs::wrench_packet(estimator_, s.now, self);
@@ -95,6 +110,14 @@ class SmmsLeaderRole {
 
  private:
   const control::smms::BaseFrame& base() const { return cooperation_.bases[0]; }
+
+  // This arm's pose and twist in the world (its twist rate zero).
+  control::smms::TaskMotion world_motion(const JointVector& q, const JointVector& qd) const {
+    control::smms::TaskMotion local;
+    local.pose = model_.forward_kinematics(q).stacked();
+    local.twist = model_.geometric_jacobian(q) * qd;
+    return base().to_world(local);
+  }
 
   A model_;
   control::smms::Cooperation cooperation_;

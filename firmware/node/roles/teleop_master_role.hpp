@@ -61,17 +61,7 @@ class TeleopMasterRole {
     message_.q = s.q;
     last_ = TeleopStep{};
     if constexpr (kPLike) {
-      control::teleop::PLikeInput<kDof> in;
-      in.now = s.now;
-      in.q = s.q;
-      in.qd = s.qd;
-      in.remote_valid = inbox_.has_value();
-      if (in.remote_valid) {
-        in.q_remote = inbox_.message().q;
-      }
-      const auto out = law_.step(in);
-      last_.tau = out.tau;
-      last_.status = out.status;
+      last_ = teleop_step(law_.step(p_like_input(s, inbox_)));
       const auto tj = control::task_jacobian<A, 7>(model_, s.q, s.qd);
       message_.state.pose = tj.pose;
       message_.state.pose_rate = tj.pose_rate;

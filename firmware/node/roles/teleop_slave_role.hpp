@@ -41,6 +41,17 @@ class TeleopSlaveRole {
         estimator_(std::move(estimator)),
         transmit_force_(transmit_force),
         inbox_(master) {}
+  // The law built in place from law_args (a law with a pose history is too large for a
+  // target's stack).
+  template <typename... LawArgs>
+  TeleopSlaveRole(A model, std::optional<control::teleop::ForceEstimator<3>> estimator,
+                  bool transmit_force, std::uint8_t master, std::in_place_t /*tag*/,
+                  LawArgs&&... law_args)
+      : model_(std::move(model)),
+        law_(std::forward<LawArgs>(law_args)...),
+        estimator_(std::move(estimator)),
+        transmit_force_(transmit_force),
+        inbox_(master) {}
 
   Inbox& inbox() { return inbox_; }
   const Inbox& inbox() const { return inbox_; }
@@ -51,26 +62,8 @@ class TeleopSlaveRole {
     message_.q = s.q;
     message_.f_e = transmit_force_ ? f_e_ : Vec3::Zero();
     last_ = TeleopStep{};
-    if (estimator_) {
-      const Vec3 x = model_.forward_kinematics(s.q).p;
-      const Vec3 xd = model_.geometric_jacobian(s.q).template topRows<3>() * s.qd;
-      const control::teleop::ForceEstimate<3> e = estimator_->step(s.now, x, xd, f_e_);
-      message_.environment.theta = e.theta;  // (6.5)-(6.6)
-      message_.environment.position = x;
-      message_.environment.velocity = xd;
-      message_.environment.sent = s.now;
-      message_.environment.valid = true;
-    }
     if constexpr (kPLike) {
-      control::teleop::PLikeInput<kDof> in;
-      in.now = s.now;
-      in.q = s.q;
-      in.qd = s.qd;
-      in.remote_valid = inbox_.has_value();
-      if (in.remote_valid) {
-        in.q_remote = inbox_.message().q;
-      }
-      last_ = teleop_step(law_.step(in));
+      last_ = teleop_step(law_.step(p_like_input(s, inbox_)));
     } else {
       control::teleop::SlaveInput<kDof> in;
       in.now = s.now;
@@ -88,6 +81,7 @@ class TeleopSlaveRole {
       if constexpr (requires { out.bounds; }) {
         bounds_ = out.bounds;
       }
+      estimate(s.now, out.published);
     }
     return last_.tau;
   }
@@ -98,6 +92,21 @@ class TeleopSlaveRole {
   const Vec3& measured_force() const { return f_e_; }
 
  private:
+  // x_s, x_s_dot of the law's step: (6.5)-(6.6) on them and the measured force (ours).
+  void estimate(TimeNs now, const control::AgentState& self) {
+    if (!estimator_) {
+      return;
+    }
+    const Vec3 x = self.position();
+    const Vec3 xd = self.velocity();
+    const control::teleop::ForceEstimate<3> e = estimator_->step(now, x, xd, f_e_);
+    message_.environment.theta = e.theta;  // (6.5)-(6.6)
+    message_.environment.position = x;
+    message_.environment.velocity = xd;
+    message_.environment.sent = now;
+    message_.environment.valid = true;
+  }
+
   A model_;
   Law law_;
   std::optional<control::teleop::ForceEstimator<3>> estimator_;

@@ -1,9 +1,13 @@
 // What a chapter-6 law did in a period, for either side and any scheme: the torque, its
-// status and, for the sliding-mode laws, the surface, the gain and Theta_hat.
+// status and, for the sliding-mode laws, the surface, the gain and Theta_hat. And the input
+// of the P-like law [88] on either side: the joint state and the other side's newest joint
+// angles from the inbox.
 #pragma once
 
 #include "firmware/control/joint_pd.hpp"
+#include "firmware/control/teleop/p_like.hpp"
 #include "firmware/math/types.hpp"
+#include "firmware/node/arm_role.hpp"
 
 namespace antsm::node {
 
@@ -28,6 +32,19 @@ TeleopStep teleop_step(const Out& out) {
     t.theta_hat = out.theta_hat;
   }
   return t;
+}
+
+template <int N, typename Inbox>
+control::teleop::PLikeInput<N> p_like_input(const JointSample<N>& s, const Inbox& remote) {
+  control::teleop::PLikeInput<N> in;
+  in.now = s.now;
+  in.q = s.q;
+  in.qd = s.qd;
+  in.remote_valid = remote.has_value();
+  if (in.remote_valid) {
+    in.q_remote = remote.message().q;
+  }
+  return in;
 }
 
 }  // namespace antsm::node
