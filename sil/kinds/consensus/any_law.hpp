@@ -9,6 +9,7 @@
 #include "firmware/control/joint_pd.hpp"
 #include "firmware/control/ntsm.hpp"
 #include "firmware/node/roles/law_output.hpp"
+#include "sil/kinds/sliding_gains.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/leader.hpp"
 
@@ -78,12 +79,8 @@ class AnyConsensusLaw {
         return Variant(std::in_place_type<control::ConsensusPd<A>>, nominal, g);
       }
       case ControllerKind::kNtsm: {
-        control::NtsmConfig n;
+        auto n = sliding_gains<control::NtsmConfig>(c.alpha_h, c.beta, c.gain, c.switching);
         n.feedback = c.feedback;
-        n.alpha = *math::NtsmExponent::from_h(c.alpha_h);
-        n.beta = c.beta;
-        n.kappa = c.gain;
-        n.switching = c.switching;
         n.nominal_delay = ns(c.nominal_delay_s);
         n.velocity_error_bound = c.velocity_error_bound;
         if (c.task_dim == 7) {
@@ -94,11 +91,7 @@ class AnyConsensusLaw {
       case ControllerKind::kAdaptiveNtsm:
         break;
     }
-    control::AdaptiveNtsmConfig n;
-    n.alpha = *math::NtsmExponent::from_h(c.alpha_h);
-    n.beta = c.beta;
-    n.kappa = c.gain;
-    n.switching = c.switching;
+    auto n = sliding_gains<control::AdaptiveNtsmConfig>(c.alpha_h, c.beta, c.gain, c.switching);
     n.nominal_delay = ns(c.nominal_delay_s);
     n.theta0 = c.theta0;
     n.theta_max = c.theta_max;

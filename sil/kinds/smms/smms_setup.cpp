@@ -1,5 +1,6 @@
 #include "sil/kinds/smms/smms_setup.hpp"
 
+#include "sil/kinds/sliding_gains.hpp"
 #include "sil/scenario/toml_reader.hpp"
 #include "sil/sim/arm_setup.hpp"
 
@@ -30,11 +31,7 @@ TimeNs to_ns(double s) {
 // The sliding-mode gains every chapter-7 law takes from [smms] (§7.3: the same for all agents).
 template <typename Config>
 Config with_gains(const SmmsSpec& s) {
-  Config c;
-  c.alpha = *math::NtsmExponent::from_h(s.alpha_h);
-  c.beta = s.beta;
-  c.kappa = s.kappa;
-  c.switching = s.switching;
+  auto c = sliding_gains<Config>(s);
   c.theta0 = s.theta0;
   c.theta_max = s.theta_max;
   return c;

@@ -1,5 +1,6 @@
 #include "sil/kinds/teleop/teleop_sites.hpp"
 
+#include "sil/kinds/sliding_gains.hpp"
 #include "sil/scenario/toml_reader.hpp"
 
 #include <cmath>
@@ -15,11 +16,6 @@ TimeNs to_ns(double s) {
   return static_cast<TimeNs>(std::llround(s * 1e9));
 }
 
-// The sliding-mode gains shared by both sides (§6.3: alpha = 7/5, beta = 1, kappa = 8).
-math::NtsmExponent alpha_of(const TeleopSpec& t) {
-  return *math::NtsmExponent::from_h(t.alpha_h);
-}
-
 ct::PLikeGains<3> p_like_gains(const TeleopSpec& t) {
   ct::PLikeGains<3> g;
   g.kp = t.kp;
@@ -29,11 +25,8 @@ ct::PLikeGains<3> p_like_gains(const TeleopSpec& t) {
 }
 
 ct::MasterAdaptiveNtsmConfig master_config(const TeleopSpec& t) {
-  ct::MasterAdaptiveNtsmConfig c;
-  c.alpha = alpha_of(t);
-  c.beta = t.beta;
-  c.kappa = t.kappa;
-  c.switching = t.switching;
+  // The sliding-mode gains are the same on both sides (§6.3: alpha = 7/5, beta = 1, kappa = 8).
+  auto c = sliding_gains<ct::MasterAdaptiveNtsmConfig>(t);
   // The NTSM baseline is model-based without adaptation: Theta_hat frozen at zero.
   c.adapt = t.scheme == TeleopScheme::kAntsm;
   c.theta0 = c.adapt ? t.theta0 : 0.0;
@@ -97,21 +90,13 @@ TeleopSlaveSite::Role TeleopSlaveSite::make(const Scenario& sc, const ArmSpec& a
                 false, kTeleopMasterAgent);
   }
   if (t.scheme == TeleopScheme::kNtsm) {
-    ct::NtsmNoSelfDelayConfig c;
-    c.alpha = alpha_of(t);
-    c.beta = t.beta;
-    c.kappa = t.kappa;
-    c.switching = t.switching;
+    auto c = sliding_gains<ct::NtsmNoSelfDelayConfig>(t);
     c.disturbance_bound = t.disturbance_bound;
     // Only the NTSM baseline transmits the force itself ("direct transmission", Table 6.1).
     return Role(std::in_place_index<1>, nominal, Ntsm(nominal, c), std::nullopt, true,
                 kTeleopMasterAgent);
   }
-  ct::SlaveAdaptiveNtsmConfig c;
-  c.alpha = alpha_of(t);
-  c.beta = t.beta;
-  c.kappa = t.kappa;
-  c.switching = t.switching;
+  auto c = sliding_gains<ct::SlaveAdaptiveNtsmConfig>(t);
   c.feedback = t.slave_feedback;
   c.nominal_delay = to_ns(t.nominal_delay_s);
   c.delay_rate_bound = t.delay_rate_bound;
