@@ -46,40 +46,57 @@ TaskJacobian<A, K> task_jacobian(const A& arm, const typename A::JointVector& q,
   return t;
 }
 
+// The force term of u for a law that has none (chapters 4 and 5).
+struct NoWrench {};
+
 template <int N>
 struct JointCommand {
   Vec<double, N> tau = Vec<double, N>::Zero();
   bool singular = false;
 };
 
+// For any task Jacobian j (Rows x N) with derivative j_dot: the task spaces of this file and
+// chapter 7's twists (smms/pose_law.hpp).
+template <int Rows, int N>
+JointCommand<N> joint_torque(const model::DynamicsTerms<N>& d, const Mat<double, Rows, N>& j,
+                             const Mat<double, Rows, N>& j_dot, const Vec<double, N>& qd,
+                             const Vec<double, Rows>& a) {
+  const auto pinv = math::pseudo_inverse<Rows, N>(j, kJacobianSigmaFloor);
+  JointCommand<N> c;
+  c.singular = pinv.singular || !pinv.valid;
+  c.tau = d.inertia * (pinv.inverse * (a - j_dot * qd)) + d.coriolis_qd + d.gravity;
+  return c;
+}
+
 template <model::ArmModel A, int K>
 JointCommand<A::kDof> torque_for_task_acceleration(const model::DynamicsTerms<A::kDof>& d,
                                                    const TaskJacobian<A, K>& t,
                                                    const typename A::JointVector& qd,
                                                    const Vec<double, K>& a) {
-  const auto pinv = math::pseudo_inverse<K, A::kDof>(t.j, kJacobianSigmaFloor);
-  JointCommand<A::kDof> c;
-  c.singular = pinv.singular || !pinv.valid;
-  c.tau = d.inertia * (pinv.inverse * (a - t.j_dot * qd)) + d.coriolis_qd + d.gravity;
-  return c;
+  return joint_torque<K, A::kDof>(d, t.j, t.j_dot, qd, a);
 }
 
-// M^M+ of (4.39) and (5.12): ||M_x^+||_1 = ||J M^-1 J^T||_1 (the induced 1-norm, largest
-// absolute column sum), with M_x^+ = J M^-1 J^T the pseudo-inverse of the task inertia.
-// Returns 0 if M is not positive definite.
-template <model::ArmModel A, int K>
-double task_inertia_pinv_norm(const model::DynamicsTerms<A::kDof>& dyn,
-                              const TaskJacobian<A, K>& tj) {
-  const math::Ldlt<A::kDof> m(dyn.inertia);
+// M^M+ of (4.39), (5.12), (6.12) and (7.11): ||M_x^+||_1 = ||J M^-1 J^T||_1 (the induced
+// 1-norm, largest absolute column sum), with M_x^+ = J M^-1 J^T the pseudo-inverse of the task
+// inertia, for any task Jacobian J (Rows x N). Returns 0 if M is not positive definite.
+template <int Rows, int N>
+double inertia_pinv_norm(const model::DynamicsTerms<N>& dyn, const Mat<double, Rows, N>& j) {
+  const math::Ldlt<N> m(dyn.inertia);
   if (!m.ok()) {
     return 0.0;
   }
-  Mat<double, A::kDof, K> minv_jt;
-  for (int c = 0; c < K; ++c) {
-    minv_jt.col(c) = m.solve(tj.j.row(c).transpose());
+  Mat<double, N, Rows> minv_jt;
+  for (int c = 0; c < Rows; ++c) {
+    minv_jt.col(c) = m.solve(j.row(c).transpose());
   }
-  const Mat<double, K, K> mp = tj.j * minv_jt;
+  const Mat<double, Rows, Rows> mp = j * minv_jt;
   return mp.cwiseAbs().colwise().sum().maxCoeff();
+}
+
+template <model::ArmModel A, int K>
+double task_inertia_pinv_norm(const model::DynamicsTerms<A::kDof>& dyn,
+                              const TaskJacobian<A, K>& tj) {
+  return inertia_pinv_norm<K, A::kDof>(dyn, tj.j);
 }
 
 }  // namespace antsm::control
