@@ -25,6 +25,7 @@ set(antsm_unit_sources
   test_logistic_gain.cpp
   test_mixed_feedback.cpp
   test_task_space_law.cpp
+  test_sliding_law_core.cpp
   test_ntsm.cpp
   test_unscented_weights.cpp
   test_cd_ukf.cpp
