@@ -22,35 +22,29 @@
 // twist-rate error -T_k_dot x_k_ddot; with D >= |T_k_dot| the bounds are
 //   B_sd = ||eps_sd||_1 + D sum w_k ||x_k_dot||_1,   B_a = D sum w_k ||x_k_ddot||_1,
 // B_a entering with kappa. D = 0 reproduces (7.28)/(7.33) and (7.30)/(7.35) as printed.
-// Until a sender is heard from the arm holds gravity (plus h_i). Non-finite inputs: zero
-// torque, status kRejectedNonFinite, counted in rejected(). Torques are clipped.
+// Until a sender is heard from the arm holds still (qdd = 0: gravity, C q_dot and h_i).
+// Non-finite inputs: zero torque, status kRejectedNonFinite, counted in rejected(). Torques are
+// clipped (the law core, sliding_law_core.hpp; delay_rate_bounds.hpp for B_sd and B_a).
 #pragma once
 
 #include "firmware/control/agent_state.hpp"
-#include "firmware/control/logistic_gain.hpp"
+#include "firmware/control/delay_rate_bounds.hpp"
 #include "firmware/control/pose_history.hpp"
 #include "firmware/control/smms/pose_law.hpp"
-#include "firmware/control/switching.hpp"
 
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <cstdint>
 #include <optional>
 #include <utility>
 
 namespace antsm::control::smms {
 
-struct CooperativeNtsmConfig {
-  math::NtsmExponent alpha = *math::NtsmExponent::from_ratio(7, 5);
-  double beta = 1.0;
-  SwitchingGain kappa{};  // kappa_i (§7.3: 13)
-  Switching switching{};
-  TimeNs neighbour_delay = 0;     // T2 (nominal a_ij channel delay)
-  TimeNs target_delay = 0;        // T1 + T2 for a follower, T1 for the leader
-  double delay_rate_bound = 1.0;  // D >= |T_dot|; 0 gives the printed bounds
-  double theta0 = 0.0;
-  double theta_max = kUnboundedTheta;
+// kappa: kappa_i (§7.3: 13).
+struct CooperativeNtsmConfig : AdaptiveGains {
+  TimeNs neighbour_delay = 0;       // T2 (nominal a_ij channel delay)
+  TimeNs target_delay = 0;          // T1 + T2 for a follower, T1 for the leader
+  double delay_rate_bound = 1.0;    // D >= |T_dot|; 0 gives the printed bounds
   bool wrench_compensation = true;  // the + h_i of (7.35), (7.30)
 };
 
@@ -65,108 +59,55 @@ struct CooperativeNtsmInput {
   Vec6 wrench = Vec6::Zero();  // h_i of Lemma 7.1, in this arm's base axes [N; N m]
 };
 
-struct CooperativeBounds {
-  double self_delay = 0.0;    // B_sd of (7.33)
-  double acceleration = 0.0;  // B_a
-};
+using CooperativeBounds = DelayRateBounds;  // B_sd of (7.33), B_a
 
 template <int N>
-struct CooperativeNtsmOutput {
-  Vec<double, N> tau = Vec<double, N>::Zero();
-  Vec6 e = Vec6::Zero();
+struct CooperativeNtsmOutput : AdaptiveStepOutput<N, TaskMotion> {
+  Vec6 e = Vec6::Zero();  // (7.32)
   Vec6 e_dot = Vec6::Zero();
   Vec6 s = Vec6::Zero();
   double weight = 0.0;  // W
-  double kappa = 0.0;
-  double theta_hat = 0.0;
-  double regressor = 0.0;
-  double inertia_pinv_norm = 0.0;
   CooperativeBounds bounds{};
-  StepStatus status = StepStatus::kOk;
-  bool singular = false;
   bool history_short = false;  // a self-delay reached past the recorded history
-  bool waiting = false;        // no sender heard from yet: gravity hold
-  TaskMotion published{};
+  bool waiting = false;        // no sender heard from yet: holding still
 };
 
 template <model::ArmModel A, std::size_t HistoryCapacity = 1024>
-class CooperativeNtsm {
+class CooperativeNtsm : public SlidingLawCore<CooperativeNtsm<A, HistoryCapacity>, PoseSpace<A>,
+                                              CooperativeNtsmConfig, CooperativeNtsmInput<A::kDof>,
+                                              CooperativeNtsmOutput<A::kDof>, HistoryCapacity> {
  public:
-  static constexpr int kDof = A::kDof;
-  using Input = CooperativeNtsmInput<kDof>;
-  using Output = CooperativeNtsmOutput<kDof>;
-
   // nullopt unless the gains are valid (pose_gains_valid), the delays non-negative and within
   // the history (at the 1 ms period), and D finite and non-negative.
   static std::optional<CooperativeNtsm> create(A nominal, const CooperativeNtsmConfig& c) {
     constexpr TimeNs kSpan = static_cast<TimeNs>(HistoryCapacity - 2) * 1'000'000;
     const auto delay_ok = [](TimeNs d) { return d >= 0 && d <= kSpan; };
-    if (!pose_gains_valid(c.beta, c.kappa, c.switching, c.theta0, c.theta_max) ||
-        !delay_ok(c.neighbour_delay) || !delay_ok(c.target_delay) ||
+    if (!pose_gains_valid(c) || !delay_ok(c.neighbour_delay) || !delay_ok(c.target_delay) ||
         !std::isfinite(c.delay_rate_bound) || c.delay_rate_bound < 0.0) {
       return std::nullopt;
     }
     return CooperativeNtsm(std::move(nominal), c);
   }
 
-  CooperativeNtsm(A nominal, CooperativeNtsmConfig config)
-      : model_(std::move(nominal)), config_(config), theta_(config.theta0, config.theta_max) {}
+  // CooperativeNtsm(A nominal, CooperativeNtsmConfig config)
+  using CooperativeNtsm::SlidingLawCore::SlidingLawCore;
 
-  Output step(const Input& in) {
-    Output out;
-    out.theta_hat = theta_.value();
-    if (!finite_input(in)) {
-      out.status = StepStatus::kRejectedNonFinite;
-      ++rejected_;
-      return out;
-    }
-    const double dt = started_ && in.now > last_ ? to_seconds(in.now - last_) : 0.0;
-    if (!started_) {
-      started_ = true;
-      t0_ = in.now;
-    }
-    last_ = in.now;
-    const PoseJacobian<kDof> pj = pose_jacobian<A>(model_, in.q, in.qd);
-    const model::DynamicsTerms<kDof> dyn = model_.dynamics(in.q, in.qd);
-    Vec7 rate;
-    rate << pj.motion.twist, 0.0;  // the history's rate slot holds the twist
-    history_.record(in.now, pj.motion.pose, rate);
-    const Feedback f = feedback(in, pj.motion, out);
-    out.kappa = config_.kappa.at(to_seconds(in.now - t0_));
-    out.regressor = pose_regressor(pj.motion);
-    out.inertia_pinv_norm = pose_inertia_pinv_norm<A>(dyn, pj);
-    const Vec6 h = config_.wrench_compensation ? in.wrench : Vec6::Zero();
-    LawTorque<kDof> torque;
-    if (!(out.weight > 0.0)) {
-      out.waiting = true;
-      torque = pose_law_torque<A>(model_, dyn, pj, in.qd, pj.j_dot * in.qd, h);  // qdd = 0
-    } else {
-      torque = law(f, dyn, pj, in.qd, h, out);
-      theta_.integrate(pose_adaptation_rate(config_.alpha, config_.beta, out.weight, out.s,
-                                            out.e_dot, out.inertia_pinv_norm, out.regressor),
-                       dt);  // (7.36)
-    }
-    out.tau = torque.tau;
-    out.status = torque.status;
-    out.singular = torque.singular;
-    out.published = published_motion<A>(dyn, pj, in.qd, out.tau - pj.j.transpose() * in.wrench);
-    return out;
+  CooperativeNtsmOutput<A::kDof> step(const CooperativeNtsmInput<A::kDof>& in) {
+    return this->run(in);
   }
 
-  double theta_hat() const { return theta_.value(); }
-  std::uint32_t rejected() const { return rejected_; }
-  const CooperativeNtsmConfig& config() const { return config_; }
-  const PoseHistory<HistoryCapacity>& history() const { return history_; }
-
  private:
+  using Step = typename CooperativeNtsm::Step;
+
   struct Feedback {
     Vec6 accel = Vec6::Zero();  // sum w_k x_k_ddot
     Vec6 eps_sd = Vec6::Zero();
     double rate_l1 = 0.0;   // sum w_k ||x_k_dot||_1
     double accel_l1 = 0.0;  // sum w_k ||x_k_ddot||_1
+    double weight = 0.0;    // W
   };
 
-  static bool finite_input(const Input& in) {
+  static bool finite_input(const CooperativeNtsmInput<A::kDof>& in) {
     bool ok = in.q.allFinite() && in.qd.allFinite() && in.wrench.allFinite() &&
               std::isfinite(in.target.weight) && (!in.target.valid || in.target.motion.finite());
     for (int k = 0; k < in.neighbour_count && k < kMaxNeighbours; ++k) {
@@ -177,15 +118,16 @@ class CooperativeNtsm {
   }
 
   // (7.32)-(7.33) over the senders heard from; sets e, e_dot, weight, history_short.
-  Feedback feedback(const Input& in, const TaskMotion& self, Output& out) const {
+  Feedback feedback(const Step& st, CooperativeNtsmOutput<A::kDof>& out) const {
     Feedback f;
+    const TaskMotion& self = st.jac.motion;
     const auto add = [&](const MotionSample& n, TimeNs self_delay) {
       if (!n.valid || !(n.weight > 0.0)) {
         return;
       }
       Vec7 pose_delayed = self.pose;
       Vec7 rate_delayed = Vec7::Zero();
-      if (!history_.at(in.now - self_delay, pose_delayed, rate_delayed)) {
+      if (!this->history().at(st.in.now - self_delay, pose_delayed, rate_delayed)) {
         out.history_short = true;
       }
       const double w = n.weight;
@@ -195,41 +137,48 @@ class CooperativeNtsm {
       f.accel += w * n.motion.accel;
       f.rate_l1 += w * n.motion.twist.template lpNorm<1>();
       f.accel_l1 += w * n.motion.accel.template lpNorm<1>();
-      out.weight += w;
+      f.weight += w;
     };
-    for (int k = 0; k < in.neighbour_count && k < kMaxNeighbours; ++k) {
-      add(in.neighbours[static_cast<std::size_t>(k)], config_.neighbour_delay);
+    for (int k = 0; k < st.in.neighbour_count && k < kMaxNeighbours; ++k) {
+      add(st.in.neighbours[static_cast<std::size_t>(k)], this->config().neighbour_delay);
     }
-    add(in.target, config_.target_delay);
+    add(st.in.target, this->config().target_delay);
+    out.weight = f.weight;
     return f;
   }
 
-  LawTorque<kDof> law(const Feedback& f, const model::DynamicsTerms<kDof>& dyn,
-                      const PoseJacobian<kDof>& pj, const typename A::JointVector& qd,
-                      const Vec6& h, Output& out) const {
-    const math::NtsmExponent& a = config_.alpha;
-    const double ab = a.template alpha<double>() * config_.beta;
-    const double d = config_.delay_rate_bound;
-    out.bounds.self_delay = f.eps_sd.template lpNorm<1>() + d * f.rate_l1;  // (7.33)
-    out.bounds.acceleration = d * f.accel_l1;
-    out.s = pose_sliding_surface(a, config_.beta, out.e, out.e_dot);  // (7.34)
-    const Vec6 sw = config_.switching(out.s);
-    const double robust = out.weight * out.inertia_pinv_norm * out.theta_hat * out.regressor +
-                          out.bounds.acceleration + out.kappa;
-    const Vec6 braces =
-        pose_ntsm_term(a, config_.beta, out.e_dot) + f.accel - robust * sw -
-        (out.bounds.self_delay / ab) * a.pow_one_minus_alpha(out.e_dot).cwiseProduct(sw);
-    return pose_law_torque<A>(model_, dyn, pj, qd, braces / out.weight, h);  // (7.35)
+  // Until a sender is heard from: qdd = 0 against the wrench the arm carries.
+  JointCommand<A::kDof> hold(const Step& st) const {
+    return PoseSpace<A>::torque(st.dyn, st.jac, st.in.qd, st.jac.j_dot * st.in.qd, wrench(st.in));
   }
 
-  A model_;
-  CooperativeNtsmConfig config_;
-  AdaptiveEstimate theta_;
-  PoseHistory<HistoryCapacity> history_;
-  TimeNs t0_ = 0;
-  TimeNs last_ = 0;
-  std::uint32_t rejected_ = 0;
-  bool started_ = false;
+  Vec6 braces(const Step& /*st*/, const Feedback& f, CooperativeNtsmOutput<A::kDof>& out) const {
+    const CooperativeNtsmConfig& c = this->config();
+    out.bounds = delay_rate_bounds(f.eps_sd.template lpNorm<1>(), c.delay_rate_bound, f.rate_l1,
+                                   f.accel_l1);                     // (7.33)
+    out.s = sliding_surface<6>(c.alpha, c.beta, out.e, out.e_dot);  // (7.34)
+    const Vec6 sw = c.switching(out.s);
+    const double robust =
+        this->uncertainty_gain(f.weight, out) + out.bounds.acceleration + out.kappa;
+    return (ntsm_term<6>(c.alpha, c.beta, out.e_dot) + f.accel - robust * sw -
+            self_delay_term<6>(c.alpha, c.beta, out.bounds.self_delay, out.e_dot, sw)) /
+           f.weight;  // (7.35), the braces over W
+  }
+
+  Vec6 wrench(const CooperativeNtsmInput<A::kDof>& in) const {
+    return this->config().wrench_compensation ? in.wrench : Vec6::Zero();
+  }
+
+  void adapt(const Feedback& f, const CooperativeNtsmOutput<A::kDof>& out, double dt) {
+    this->integrate_estimate(f.weight, out.s, out.e_dot, out, dt);  // (7.36)
+  }
+
+  // h_i is the object's reaction on this arm.
+  static typename A::JointVector acting_torque(const Step& st, const typename A::JointVector& tau) {
+    return tau - st.jac.j.transpose() * st.in.wrench;
+  }
+
+  friend typename CooperativeNtsm::SlidingLawCore;
 };
 
 }  // namespace antsm::control::smms

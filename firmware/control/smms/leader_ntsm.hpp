@@ -20,15 +20,10 @@
 
 namespace antsm::control::smms {
 
-struct LeaderNtsmConfig {
-  math::NtsmExponent alpha = *math::NtsmExponent::from_ratio(7, 5);
-  double beta = 1.0;
-  SwitchingGain kappa{};  // kappa_0 (§7.3: 13)
-  Switching switching{};
-  TimeNs nominal_delay = 0;       // T1, the average master-to-leader delay
-  double delay_rate_bound = 1.0;  // D; 0 gives the printed (7.28), (7.30)
-  double theta0 = 0.0;
-  double theta_max = kUnboundedTheta;
+// kappa: kappa_0 (§7.3: 13).
+struct LeaderNtsmConfig : AdaptiveGains {
+  TimeNs nominal_delay = 0;         // T1, the average master-to-leader delay
+  double delay_rate_bound = 1.0;    // D; 0 gives the printed (7.28), (7.30)
   bool wrench_compensation = true;  // the h_0 of (7.30)
 };
 
@@ -75,14 +70,9 @@ class LeaderNtsm {
  private:
   static CooperativeNtsmConfig cooperative(const LeaderNtsmConfig& c) {
     CooperativeNtsmConfig k;
-    k.alpha = c.alpha;
-    k.beta = c.beta;
-    k.kappa = c.kappa;
-    k.switching = c.switching;
+    static_cast<AdaptiveGains&>(k) = static_cast<const AdaptiveGains&>(c);  // the same gains
     k.target_delay = c.nominal_delay;
     k.delay_rate_bound = c.delay_rate_bound;
-    k.theta0 = c.theta0;
-    k.theta_max = c.theta_max;
     k.wrench_compensation = c.wrench_compensation;
     return k;
   }

@@ -11,29 +11,27 @@
 //       the route of task_space_law.hpp), clipped; a non-finite torque becomes zero.
 // With m < 6 joints (the Omni) J+ is the least-squares inverse: the arm realises the part of the
 // commanded twist rate in the range of J, as the thesis's M_bar = J+^T M J+ in R^{6x6} implies.
+// The terms are ntsm_terms.hpp's; PoseSpace is this task space for the law core
+// (sliding_law_core.hpp), with the members of task_space.hpp's TaskSpace.
 #pragma once
 
+#include "firmware/control/adaptive_estimate.hpp"
 #include "firmware/control/joint_pd.hpp"
-#include "firmware/control/logistic_gain.hpp"
+#include "firmware/control/ntsm_terms.hpp"
+#include "firmware/control/pose_history.hpp"
+#include "firmware/control/sliding_gains.hpp"
+#include "firmware/control/sliding_law_core.hpp"
 #include "firmware/control/smms/pose_error.hpp"
 #include "firmware/control/smms/task_motion.hpp"
-#include "firmware/control/switching.hpp"
 #include "firmware/control/task_space_law.hpp"
-#include "firmware/control/teleop/sliding_law.hpp"
-#include "firmware/control/torque_limit.hpp"
 #include "firmware/math/ldlt.hpp"
-#include "firmware/math/ntsm_power.hpp"
-#include "firmware/math/pseudo_inverse.hpp"
 #include "firmware/model/arm_model.hpp"
 #include "firmware/model/model_uncertainty.hpp"
 
 #include <cmath>
+#include <cstddef>
 
 namespace antsm::control::smms {
-
-using teleop::AdaptiveEstimate;
-using teleop::kUnboundedTheta;
-using teleop::LawTorque;
 
 template <int N>
 struct PoseJacobian {
@@ -53,88 +51,68 @@ PoseJacobian<A::kDof> pose_jacobian(const A& arm, const typename A::JointVector&
   return t;
 }
 
-// ||J M^-1 J^T||_1, the M_bar^M+ >= ||M_bar^+||_1 of (7.11), (7.30), (7.35); 0 if M is not SPD.
-template <model::ArmModel A>
-double pose_inertia_pinv_norm(const model::DynamicsTerms<A::kDof>& dyn,
-                              const PoseJacobian<A::kDof>& pj) {
-  const math::Ldlt<A::kDof> m(dyn.inertia);
-  if (!m.ok()) {
-    return 0.0;
-  }
-  Mat<double, A::kDof, 6> minv_jt;
-  for (int c = 0; c < 6; ++c) {
-    minv_jt.col(c) = m.solve(pj.j.row(c).transpose());
-  }
-  const Mat<double, 6, 6> mp = pj.j * minv_jt;
-  return mp.cwiseAbs().colwise().sum().maxCoeff();
-}
-
-// tau = J^T (C_bar x_dot + g_bar + M_bar a + h), clipped; zero and rejected if not finite.
-template <model::ArmModel A>
-LawTorque<A::kDof> pose_law_torque(const A& nominal, const model::DynamicsTerms<A::kDof>& dyn,
-                                   const PoseJacobian<A::kDof>& pj,
-                                   const typename A::JointVector& qd, const Vec6& accel,
-                                   const Vec6& wrench) {
-  LawTorque<A::kDof> out;
-  const auto pinv = math::pseudo_inverse<6, A::kDof>(pj.j, kJacobianSigmaFloor);
-  out.singular = pinv.singular || !pinv.valid;
-  out.tau = dyn.inertia * (pinv.inverse * (accel - pj.j_dot * qd)) + dyn.coriolis_qd + dyn.gravity +
-            pj.j.transpose() * wrench;
-  if (!out.tau.allFinite()) {
-    out.tau.setZero();
-    out.status = StepStatus::kRejectedNonFinite;
-  } else if (clip_torque<A::kDof>(out.tau, nominal.limits().torque_max)) {
-    out.status = StepStatus::kSaturated;
-  }
-  return out;
-}
-
-// What an arm publishes: its motion with the model-based twist rate (5.8),
-// x_ddot_hat = J qdd_hat + J_dot q_dot, qdd_hat = M^-1 (tau_acting - C q_dot - G).
-template <model::ArmModel A>
-TaskMotion published_motion(const model::DynamicsTerms<A::kDof>& dyn,
-                            const PoseJacobian<A::kDof>& pj, const typename A::JointVector& qd,
-                            const typename A::JointVector& tau_acting) {
-  TaskMotion m = pj.motion;
-  const math::Ldlt<A::kDof> inertia(dyn.inertia);
-  if (inertia.ok()) {
-    m.accel = pj.j * inertia.solve(tau_acting - dyn.coriolis_qd - dyn.gravity) + pj.j_dot * qd;
-  }
-  return m;
-}
-
-// (7.11), (7.29), (7.34)
-inline Vec6 pose_sliding_surface(const math::NtsmExponent& alpha, double beta, const Vec6& e,
-                                 const Vec6& e_dot) {
-  return e + beta * alpha.pow_alpha(e_dot);
-}
-
-// -e_dot^(2-alpha) / (alpha beta) of (7.11), (7.30), (7.35).
-inline Vec6 pose_ntsm_term(const math::NtsmExponent& alpha, double beta, const Vec6& e_dot) {
-  return -alpha.pow_two_minus_alpha(e_dot) / (alpha.alpha<double>() * beta);
-}
-
-// Theta_hat_dot of (7.12), (7.31), (7.36) with the weight W (1 for the master and leader).
-inline double pose_adaptation_rate(const math::NtsmExponent& alpha, double beta, double weight,
-                                   const Vec6& s, const Vec6& e_dot, double inertia_pinv_norm,
-                                   double regressor) {
-  const double weighted_s = s.cwiseAbs().cwiseProduct(alpha.pow_alpha_minus_one(e_dot)).sum();
-  return alpha.alpha<double>() * beta * weight * weighted_s * inertia_pinv_norm * regressor;
-}
-
 // The gains every chapter-7 law needs to be well defined: beta > 0, a finite non-negative
 // kappa(0) and Theta_hat(0) <= theta_max, a positive boundary layer.
-inline bool pose_gains_valid(double beta, const SwitchingGain& kappa, const Switching& sw,
-                             double theta0, double theta_max) {
+inline bool pose_gains_valid(const AdaptiveGains& g) {
   const auto finite_nonnegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  return std::isfinite(beta) && beta > 0.0 && finite_nonnegative(kappa.kappa0) &&
-         finite_nonnegative(theta0) && !(theta_max < theta0) && !std::isnan(theta_max) &&
-         std::isfinite(sw.delta) && sw.delta > 0.0;
+  return std::isfinite(g.beta) && g.beta > 0.0 && finite_nonnegative(g.kappa.kappa0) &&
+         finite_nonnegative(g.theta0) && !(g.theta_max < g.theta0) && !std::isnan(g.theta_max) &&
+         std::isfinite(g.switching.delta) && g.switching.delta > 0.0;
 }
 
 // Phi of (3.29) at X = [p; eta eps] and the twist.
 inline double pose_regressor(const TaskMotion& x) {
   return model::uncertainty_regressor<6>(pose_coordinates(x.pose), x.twist);
 }
+
+template <model::ArmModel A>
+struct PoseSpace {
+  using Arm = A;
+  using JointVector = typename A::JointVector;
+  using Dynamics = model::DynamicsTerms<A::kDof>;
+  using Jacobian = PoseJacobian<A::kDof>;
+  static constexpr int kDim = 6;
+  using Vector = Vec6;
+  using Published = TaskMotion;
+
+  static Jacobian jacobian(const A& arm, const JointVector& q, const JointVector& qd) {
+    return pose_jacobian<A>(arm, q, qd);
+  }
+
+  // The history's rate slot holds the twist.
+  template <std::size_t Capacity>
+  static void record(PoseHistory<Capacity>& history, TimeNs now, const Jacobian& pj) {
+    Vec7 rate;
+    rate << pj.motion.twist, 0.0;
+    history.record(now, pj.motion.pose, rate);
+  }
+
+  static double regressor(const Jacobian& pj) { return pose_regressor(pj.motion); }
+
+  // M_bar^M+ >= ||M_bar^+||_1 of (7.11), (7.30), (7.35).
+  static double inertia_pinv_norm(const Dynamics& dyn, const Jacobian& pj) {
+    return control::inertia_pinv_norm<6, A::kDof>(dyn, pj.j);
+  }
+
+  // u = C_bar x_dot + g_bar + M_bar a + h, tau = J^T u.
+  static JointCommand<A::kDof> torque(const Dynamics& dyn, const Jacobian& pj,
+                                      const JointVector& qd, const Vec6& a, const Vec6& h) {
+    JointCommand<A::kDof> c = joint_torque<6, A::kDof>(dyn, pj.j, pj.j_dot, qd, a);
+    c.tau = c.tau + pj.j.transpose() * h;
+    return c;
+  }
+
+  // The motion with the model-based twist rate (5.8), x_ddot_hat = J qdd_hat + J_dot q_dot,
+  // qdd_hat = M^-1 (tau_acting - C q_dot - G).
+  static Published publish(const Dynamics& dyn, const Jacobian& pj, const JointVector& qd,
+                           const JointVector& tau_acting) {
+    TaskMotion m = pj.motion;
+    const math::Ldlt<A::kDof> inertia(dyn.inertia);
+    if (inertia.ok()) {
+      m.accel = pj.j * inertia.solve(tau_acting - dyn.coriolis_qd - dyn.gravity) + pj.j_dot * qd;
+    }
+    return m;
+  }
+};
 
 }  // namespace antsm::control::smms
