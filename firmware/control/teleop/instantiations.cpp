@@ -10,6 +10,7 @@
 #include "firmware/control/teleop/p_like.hpp"
 #include "firmware/control/teleop/slave_adaptive_ntsm.hpp"
 #include "firmware/control/teleop/slave_input.hpp"
+#include "firmware/control/teleop/slave_law.hpp"
 #include "firmware/control/teleop/sliding_law.hpp"
 #include "firmware/control/teleop/teleop_condition.hpp"
 #include "firmware/model/phantom_omni.hpp"
@@ -25,10 +26,6 @@ template class MasterAdaptiveNtsm<model::PhantomOmni>;
 template class SlaveAdaptiveNtsm<model::PhantomOmni>;
 template class NtsmNoSelfDelay<model::PhantomOmni>;
 template class PLike<model::PhantomOmni>;
-template LawTorque<3> law_torque<model::PhantomOmni>(const model::PhantomOmni&,
-                                                     const model::DynamicsTerms<3>&,
-                                                     const TaskJacobian<model::PhantomOmni, 3>&,
-                                                     const Vec3&, const Vec3&, const Vec3&);
 template bool finite_slave_input<3>(const SlaveInput<3>&);
 
 }  // namespace antsm::control::teleop

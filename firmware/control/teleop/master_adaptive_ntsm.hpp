@@ -12,28 +12,20 @@
 // adapt = false freezes Theta_hat at theta0 (theta0 = 0 gives the model-based NTSM master of
 // the [108] baseline). The published state carries x_m, x_m_dot and the nominal-model
 // acceleration (5.8) of the torque applied plus the human force, for the slave's feedforward.
-// Non-finite inputs command zero torque and are reported; torques are clipped.
+// Non-finite inputs command zero torque and are reported; torques are clipped (the law core,
+// sliding_law_core.hpp).
 #pragma once
 
 #include "firmware/control/agent_state.hpp"
-#include "firmware/control/logistic_gain.hpp"
-#include "firmware/control/published_state.hpp"
-#include "firmware/control/switching.hpp"
 #include "firmware/control/teleop/impedance_reference.hpp"
 #include "firmware/control/teleop/sliding_law.hpp"
-#include "firmware/model/model_uncertainty.hpp"
 
 #include <utility>
 
 namespace antsm::control::teleop {
 
-struct MasterAdaptiveNtsmConfig {
-  math::NtsmExponent alpha = *math::NtsmExponent::from_ratio(7, 5);
-  double beta = 1.0;
-  SwitchingGain kappa{};  // kappa_m (§6.3: 8)
-  Switching switching{};
-  double theta0 = 0.0;
-  double theta_max = kUnboundedTheta;
+// kappa: kappa_m (§6.3: 8).
+struct MasterAdaptiveNtsmConfig : AdaptiveGains {
   bool adapt = true;
   // The acceleration published for the slave's feedforward: 0 gives the nominal-model estimate
   // (5.8); tau > 0 the time derivative of x_m_dot through a first-order filter of time constant
@@ -53,89 +45,67 @@ struct MasterInput {
 };
 
 template <int N>
-struct MasterOutput {
-  Vec<double, N> tau = Vec<double, N>::Zero();
+struct MasterOutput : AdaptiveStepOutput<N, AgentState> {
   Vec3 s = Vec3::Zero();
-  Vec3 e_p = Vec3::Zero();
+  Vec3 e_p = Vec3::Zero();  // (6.10)
   Vec3 e_v = Vec3::Zero();
-  double kappa = 0.0;
-  double theta_hat = 0.0;
-  double regressor = 0.0;          // Phi of (3.29)
-  double inertia_pinv_norm = 0.0;  // M_bar^M+
-  StepStatus status = StepStatus::kOk;
-  bool singular = false;
-  AgentState published{};
 };
 
 template <model::ArmModel A>
-class MasterAdaptiveNtsm {
+class MasterAdaptiveNtsm
+    : public SlidingLawCore<MasterAdaptiveNtsm<A>, TeleopSpace<A>, MasterAdaptiveNtsmConfig,
+                            MasterInput<A::kDof>, MasterOutput<A::kDof>> {
  public:
-  static constexpr int kDof = A::kDof;
-  using Input = MasterInput<kDof>;
-  using Output = MasterOutput<kDof>;
+  // MasterAdaptiveNtsm(A nominal, MasterAdaptiveNtsmConfig config)
+  using MasterAdaptiveNtsm::SlidingLawCore::SlidingLawCore;
 
-  MasterAdaptiveNtsm(A nominal, MasterAdaptiveNtsmConfig config)
-      : model_(std::move(nominal)), config_(config), theta_(config.theta0, config.theta_max) {}
-
-  Output step(const Input& in) {
-    Output out;
-    const TaskReference<kTaskDim>& r = in.reference;
-    if (!in.q.allFinite() || !in.qd.allFinite() || !in.f_h.allFinite() || !r.x.allFinite() ||
-        !r.x_dot.allFinite() || !r.x_ddot.allFinite()) {
-      out.status = StepStatus::kRejectedNonFinite;
-      out.theta_hat = theta_.value();
-      return out;
-    }
-    const double dt = started_ && in.now > last_ ? to_seconds(in.now - last_) : 0.0;
-    if (!started_) {
-      started_ = true;
-      t0_ = in.now;
-    }
-    last_ = in.now;
-    const TaskJacobian<A, kTaskDim> tj = task_jacobian<A, kTaskDim>(model_, in.q, in.qd);
-    const model::DynamicsTerms<kDof> dyn = model_.dynamics(in.q, in.qd);
-    const Vec3 x = tj.pose.template head<3>();
-    const Vec3 x_dot = tj.pose_rate.template head<3>();
-    const math::NtsmExponent& a = config_.alpha;
-    out.e_p = x - r.x;                                           // (6.10)
-    out.e_v = x_dot - r.x_dot;                                   // (6.10)
-    out.s = sliding_surface(a, config_.beta, out.e_p, out.e_v);  // (6.11)
-    out.kappa = config_.kappa.at(to_seconds(in.now - t0_));
-    out.regressor = model::uncertainty_regressor<3>(x, x_dot);
-    out.inertia_pinv_norm = task_inertia_pinv_norm<A, kTaskDim>(dyn, tj);
-    out.theta_hat = theta_.value();
-    const double robust = out.inertia_pinv_norm * out.theta_hat * out.regressor + out.kappa;
-    const Vec3 accel = ntsm_term(a, config_.beta, out.e_v) + r.x_ddot -
-                       robust * config_.switching(out.s);  // (6.12), the braces
-    const LawTorque<kDof> torque = law_torque<A>(model_, dyn, tj, in.qd, accel, -in.f_h);
-    out.tau = torque.tau;
-    out.status = torque.status;
-    out.singular = torque.singular;
-    if (config_.adapt) {  // Theorem 6.1
-      theta_.integrate(
-          adaptation_rate(a, config_.beta, out.s, out.e_v, out.inertia_pinv_norm, out.regressor),
-          dt);
-    }
-    const typename A::JointVector acting = out.tau + tj.j.transpose() * in.f_h;
-    out.published =
-        published_state<A>(dyn, tj.pose, tj.pose_rate, tj.analytic, tj.analytic_dot, in.qd, acting);
-    out.published.theta_hat = out.theta_hat;
-    out.published.regressor = out.regressor;
-    out.published.inertia_pinv_norm = out.inertia_pinv_norm;
-    if (config_.acceleration_filter_s > 0.0) {
-      out.published.pose_accel.template head<3>() = differentiated_acceleration(x_dot, dt);
-    }
-    return out;
-  }
-
-  double theta_hat() const { return theta_.value(); }
-  const MasterAdaptiveNtsmConfig& config() const { return config_; }
+  MasterOutput<A::kDof> step(const MasterInput<A::kDof>& in) { return this->run(in); }
 
  private:
+  using Step = typename MasterAdaptiveNtsm::Step;
+
+  static bool finite_input(const MasterInput<A::kDof>& in) {
+    const TaskReference<kTaskDim>& r = in.reference;
+    return in.q.allFinite() && in.qd.allFinite() && in.f_h.allFinite() && r.x.allFinite() &&
+           r.x_dot.allFinite() && r.x_ddot.allFinite();
+  }
+
+  Vec3 braces(const Step& st, SingleSender /*f*/, MasterOutput<A::kDof>& out) const {
+    const MasterAdaptiveNtsmConfig& c = this->config();
+    const TaskReference<kTaskDim>& r = st.in.reference;
+    out.e_p = Vec3(st.jac.pose.template head<3>()) - r.x;           // (6.10)
+    out.e_v = Vec3(st.jac.pose_rate.template head<3>()) - r.x_dot;  // (6.10)
+    out.s = sliding_surface<3>(c.alpha, c.beta, out.e_p, out.e_v);  // (6.11)
+    return tracking_braces<3>(c, out.e_v, out.s, r.x_ddot,
+                              this->uncertainty_gain(1.0, out) + out.kappa);  // (6.12)
+  }
+
+  // The -f_h of (6.12).
+  static Vec3 wrench(const MasterInput<A::kDof>& in) { return -in.f_h; }
+
+  void adapt(SingleSender /*f*/, const MasterOutput<A::kDof>& out, double dt) {
+    if (this->config().adapt) {
+      this->integrate_estimate(1.0, out.s, out.e_v, out, dt);  // Theorem 6.1
+    }
+  }
+
+  // The human force acts on the master as well.
+  static typename A::JointVector acting_torque(const Step& st, const typename A::JointVector& tau) {
+    return tau + st.jac.j.transpose() * st.in.f_h;
+  }
+
+  // With a filter the slave's feedforward (6.16) gets the derivative of x_m_dot instead.
+  void finish(const Step& st, MasterOutput<A::kDof>& out) {
+    if (this->config().acceleration_filter_s > 0.0) {
+      out.published.pose_accel.template head<3>() =
+          differentiated_acceleration(Vec3(st.jac.pose_rate.template head<3>()), st.dt_s);
+    }
+  }
+
   // x_m_ddot by the filtered difference of x_m_dot (zero on the first call).
   Vec3 differentiated_acceleration(const Vec3& x_dot, double dt) {
     if (dt > 0.0 && velocity_primed_) {
-      const double k = dt / (config_.acceleration_filter_s + dt);
+      const double k = dt / (this->config().acceleration_filter_s + dt);
       acceleration_ += k * ((x_dot - last_velocity_) / dt - acceleration_);
     }
     last_velocity_ = x_dot;
@@ -143,15 +113,11 @@ class MasterAdaptiveNtsm {
     return acceleration_;
   }
 
-  A model_;
-  MasterAdaptiveNtsmConfig config_;
-  AdaptiveEstimate theta_;
-  TimeNs t0_ = 0;
-  TimeNs last_ = 0;
   Vec3 last_velocity_ = Vec3::Zero();
   Vec3 acceleration_ = Vec3::Zero();
-  bool started_ = false;
   bool velocity_primed_ = false;
+
+  friend typename MasterAdaptiveNtsm::SlidingLawCore;
 };
 
 }  // namespace antsm::control::teleop
