@@ -2,9 +2,12 @@
 // data type (1, 2 or 4 bytes, signed or unsigned), access and an allowed value range, with
 // the value stored in the entry. A node declares its entries once at construction (the
 // capacity is a template parameter, checked) and reads its parameters from here, so a
-// write over SDO takes effect at the next use. Lookups are a linear scan: with a few dozen
-// entries that is shorter and easier to bound than anything cleverer.
+// write over SDO takes effect at the next use. Entries are kept sorted and found by binary
+// search. Reads and writes on behalf of a client (read(), write()) answer an OdResult,
+// which od_result.hpp maps to the SDO abort code.
 #pragma once
+
+#include "firmware/protocol/od_result.hpp"
 
 #include <array>
 #include <cstddef>
@@ -75,6 +78,13 @@ constexpr std::uint32_t od_to_raw(OdType t, std::int64_t v) {
   }
 }
 
+// An upload's answer: the result and, when kOk, the entry's bytes (little-endian) and size.
+struct OdRead {
+  OdResult result = OdResult::kOk;
+  std::uint32_t raw = 0;
+  std::size_t bytes = 0;
+};
+
 template <std::size_t Capacity>
 class ObjectDictionary {
  public:
@@ -96,10 +106,6 @@ class ObjectDictionary {
   }
   bool ok() const { return ok_; }
 
-  OdEntry* find(std::uint16_t index, std::uint8_t sub) {
-    const std::size_t k = locate(index, sub);
-    return k < count_ ? &entries_[k] : nullptr;
-  }
   const OdEntry* find(std::uint16_t index, std::uint8_t sub) const {
     const std::size_t k = locate(index, sub);
     return k < count_ ? &entries_[k] : nullptr;
@@ -119,18 +125,67 @@ class ObjectDictionary {
     return e != nullptr ? e->value : 0;
   }
   bool set(std::uint16_t index, std::uint8_t sub, std::int64_t v) {
-    OdEntry* e = find(index, sub);
-    if (e == nullptr || v < e->min || v > e->max) {
-      return false;
+    OdEntry* e = find_entry(index, sub);
+    return e != nullptr && store(*e, v) == OdResult::kOk;
+  }
+
+  // A client's upload: the entry's value as its bytes, unless it is missing or write-only.
+  OdRead read(std::uint16_t index, std::uint8_t sub) const {
+    const OdEntry* e = find(index, sub);
+    if (e == nullptr) {
+      return {missing(index), 0, 0};
     }
-    e->value = v;
-    return true;
+    if (e->access == OdAccess::kWriteOnly) {
+      return {OdResult::kWriteOnly, 0, 0};
+    }
+    return {OdResult::kOk, od_to_raw(e->type, e->value), od_size(e->type)};
+  }
+
+  // A client's download of `raw` (little-endian, only the entry's size is used), checked in
+  // the order CiA 301 clients see: existence, access, the size the client indicated
+  // (`indicated_bytes`, 0 when it indicated none), the node's consent (`allowed`), range.
+  OdResult write(std::uint16_t index, std::uint8_t sub, std::uint32_t raw,
+                 std::size_t indicated_bytes, bool allowed) {
+    OdEntry* e = find_entry(index, sub);
+    if (e == nullptr) {
+      return missing(index);
+    }
+    if (e->access == OdAccess::kReadOnly || e->access == OdAccess::kConst) {
+      return OdResult::kReadOnly;
+    }
+    const std::size_t want = od_size(e->type);
+    if (indicated_bytes != 0 && indicated_bytes != want) {
+      return indicated_bytes > want ? OdResult::kLengthTooHigh : OdResult::kLengthTooLow;
+    }
+    if (!allowed) {
+      return OdResult::kDeviceState;
+    }
+    return store(*e, od_from_raw(e->type, raw));
   }
 
   std::size_t size() const { return count_; }
   const OdEntry& at(std::size_t k) const { return entries_[k]; }
 
  private:
+  // Every write ends here, so the range is enforced in one place.
+  static OdResult store(OdEntry& e, std::int64_t v) {
+    if (v > e.max) {
+      return OdResult::kValueTooHigh;
+    }
+    if (v < e.min) {
+      return OdResult::kValueTooLow;
+    }
+    e.value = v;
+    return OdResult::kOk;
+  }
+  OdResult missing(std::uint16_t index) const {
+    return has_index(index) ? OdResult::kNoSubIndex : OdResult::kNoObject;
+  }
+  OdEntry* find_entry(std::uint16_t index, std::uint8_t sub) {
+    const std::size_t k = locate(index, sub);
+    return k < count_ ? &entries_[k] : nullptr;
+  }
+
   static constexpr std::uint32_t key(const OdEntry& e) { return key(e.index, e.sub); }
   static constexpr std::uint32_t key(std::uint16_t index, std::uint8_t sub) {
     return (static_cast<std::uint32_t>(index) << 8U) | sub;

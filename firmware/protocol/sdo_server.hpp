@@ -8,34 +8,19 @@
 // Every object here fits four bytes, so segmented and block transfers are answered with
 // an abort (0x05040001, command specifier not valid). A request with DLC != 8 cannot be
 // answered (its index may be missing): it is rejected and counted without a response.
+// Whether a read or write succeeds is the dictionary's answer (OdResult); the abort code
+// it becomes comes from od_result.hpp, the only mapping.
 #pragma once
 
 #include "firmware/protocol/can_frame.hpp"
 #include "firmware/protocol/cob_id.hpp"
 #include "firmware/protocol/object_dictionary.hpp"
+#include "firmware/protocol/od_result.hpp"
 
 #include <cstdint>
 #include <optional>
 
 namespace antsm::protocol {
-
-namespace sdo_abort {
-inline constexpr std::uint32_t kToggleBit = 0x05030000;
-inline constexpr std::uint32_t kTimeout = 0x05040000;
-inline constexpr std::uint32_t kCommandSpecifier = 0x05040001;
-inline constexpr std::uint32_t kUnsupportedAccess = 0x06010000;
-inline constexpr std::uint32_t kWriteOnly = 0x06010001;  // attempt to read a write-only
-inline constexpr std::uint32_t kReadOnly = 0x06010002;   // attempt to write a read-only
-inline constexpr std::uint32_t kNoObject = 0x06020000;
-inline constexpr std::uint32_t kLengthMismatch = 0x06070010;
-inline constexpr std::uint32_t kLengthTooHigh = 0x06070012;
-inline constexpr std::uint32_t kLengthTooLow = 0x06070013;
-inline constexpr std::uint32_t kNoSubIndex = 0x06090011;
-inline constexpr std::uint32_t kValueRange = 0x06090030;
-inline constexpr std::uint32_t kValueTooHigh = 0x06090031;
-inline constexpr std::uint32_t kValueTooLow = 0x06090032;
-inline constexpr std::uint32_t kDeviceState = 0x08000022;
-}  // namespace sdo_abort
 
 struct SdoCounters {
   std::uint32_t uploads = 0;
@@ -111,29 +96,16 @@ class SdoServer {
   }
 
   template <std::size_t N>
-  static std::uint32_t lookup_error(const ObjectDictionary<N>& od, std::uint16_t index,
-                                    std::uint8_t sub) {
-    if (od.find(index, sub) != nullptr) {
-      return 0;
+  CanFrame upload(const ObjectDictionary<N>& od, std::uint16_t index, std::uint8_t sub) {
+    const OdRead r = od.read(index, sub);
+    if (r.result != OdResult::kOk) {
+      return abort(index, sub, sdo_abort_code(r.result));
     }
-    return od.has_index(index) ? sdo_abort::kNoSubIndex : sdo_abort::kNoObject;
-  }
-
-  template <std::size_t N>
-  CanFrame upload(ObjectDictionary<N>& od, std::uint16_t index, std::uint8_t sub) {
-    if (const std::uint32_t err = lookup_error(od, index, sub); err != 0) {
-      return abort(index, sub, err);
-    }
-    const OdEntry& e = *od.find(index, sub);
-    if (e.access == OdAccess::kWriteOnly) {
-      return abort(index, sub, sdo_abort::kWriteOnly);
-    }
-    const std::size_t n = od_size(e.type);
-    CanFrame r =
-        frame(kCobSdoTx + node_, static_cast<std::uint8_t>(0x43U | ((4U - n) << 2U)), index, sub);
-    put_le(r.data, 4, n, od_to_raw(e.type, e.value));
+    CanFrame f = frame(kCobSdoTx + node_, static_cast<std::uint8_t>(0x43U | ((4U - r.bytes) << 2U)),
+                       index, sub);
+    put_le(f.data, 4, r.bytes, r.raw);
     ++counters_.uploads;
-    return r;
+    return f;
   }
 
   template <std::size_t N>
@@ -145,31 +117,11 @@ class SdoServer {
     if (!expedited) {
       return abort(index, sub, sdo_abort::kCommandSpecifier);  // segmented: not supported
     }
-    if (const std::uint32_t err = lookup_error(od, index, sub); err != 0) {
-      return abort(index, sub, err);
+    const std::size_t indicated = size_indicated ? 4U - ((cmd >> 2U) & 0x03U) : 0U;
+    const OdResult r = od.write(index, sub, get_le(f.data, 4, 4), indicated, writable);
+    if (r != OdResult::kOk) {
+      return abort(index, sub, sdo_abort_code(r));
     }
-    OdEntry& e = *od.find(index, sub);
-    if (e.access == OdAccess::kReadOnly || e.access == OdAccess::kConst) {
-      return abort(index, sub, sdo_abort::kReadOnly);
-    }
-    const std::size_t want = od_size(e.type);
-    if (size_indicated) {
-      const std::size_t n = 4U - ((cmd >> 2U) & 0x03U);
-      if (n != want) {
-        return abort(index, sub, n > want ? sdo_abort::kLengthTooHigh : sdo_abort::kLengthTooLow);
-      }
-    }
-    if (!writable) {
-      return abort(index, sub, sdo_abort::kDeviceState);
-    }
-    const std::int64_t v = od_from_raw(e.type, get_le(f.data, 4, want));
-    if (v > e.max) {
-      return abort(index, sub, sdo_abort::kValueTooHigh);
-    }
-    if (v < e.min) {
-      return abort(index, sub, sdo_abort::kValueTooLow);
-    }
-    e.value = v;
     ++counters_.downloads;
     return frame(kCobSdoTx + node_, 0x60, index, sub);
   }

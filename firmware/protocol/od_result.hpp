@@ -1,0 +1,67 @@
+// What a read or write of an object-dictionary entry came to, and the one place where that
+// becomes a CiA 301 SDO abort code (Table 22), as CANopenNode's ODR_t and OD_getSDOabCode:
+// the dictionary decides, the SDO server only reports, so no second mapping can drift.
+#pragma once
+
+#include <cstdint>
+
+namespace antsm::protocol {
+
+namespace sdo_abort {
+inline constexpr std::uint32_t kToggleBit = 0x05030000;
+inline constexpr std::uint32_t kTimeout = 0x05040000;
+inline constexpr std::uint32_t kCommandSpecifier = 0x05040001;
+inline constexpr std::uint32_t kUnsupportedAccess = 0x06010000;
+inline constexpr std::uint32_t kWriteOnly = 0x06010001;  // attempt to read a write-only
+inline constexpr std::uint32_t kReadOnly = 0x06010002;   // attempt to write a read-only
+inline constexpr std::uint32_t kNoObject = 0x06020000;
+inline constexpr std::uint32_t kLengthMismatch = 0x06070010;
+inline constexpr std::uint32_t kLengthTooHigh = 0x06070012;
+inline constexpr std::uint32_t kLengthTooLow = 0x06070013;
+inline constexpr std::uint32_t kNoSubIndex = 0x06090011;
+inline constexpr std::uint32_t kValueRange = 0x06090030;
+inline constexpr std::uint32_t kValueTooHigh = 0x06090031;
+inline constexpr std::uint32_t kValueTooLow = 0x06090032;
+inline constexpr std::uint32_t kDeviceState = 0x08000022;
+}  // namespace sdo_abort
+
+enum class OdResult : std::uint8_t {
+  kOk,
+  kNoObject,       // no entry with this index
+  kNoSubIndex,     // the index exists, this sub-index does not
+  kWriteOnly,      // read of a write-only entry
+  kReadOnly,       // write of a read-only or const entry
+  kLengthTooHigh,  // the size a client indicated exceeds the entry's
+  kLengthTooLow,
+  kValueTooHigh,  // outside the entry's range
+  kValueTooLow,
+  kDeviceState,  // the node refuses the write in its present state
+};
+
+constexpr std::uint32_t sdo_abort_code(OdResult r) {
+  switch (r) {
+    case OdResult::kOk:
+      return 0;
+    case OdResult::kNoObject:
+      return sdo_abort::kNoObject;
+    case OdResult::kNoSubIndex:
+      return sdo_abort::kNoSubIndex;
+    case OdResult::kWriteOnly:
+      return sdo_abort::kWriteOnly;
+    case OdResult::kReadOnly:
+      return sdo_abort::kReadOnly;
+    case OdResult::kLengthTooHigh:
+      return sdo_abort::kLengthTooHigh;
+    case OdResult::kLengthTooLow:
+      return sdo_abort::kLengthTooLow;
+    case OdResult::kValueTooHigh:
+      return sdo_abort::kValueTooHigh;
+    case OdResult::kValueTooLow:
+      return sdo_abort::kValueTooLow;
+    case OdResult::kDeviceState:
+      return sdo_abort::kDeviceState;
+  }
+  return sdo_abort::kUnsupportedAccess;  // unreachable: every result is mapped above
+}
+
+}  // namespace antsm::protocol
