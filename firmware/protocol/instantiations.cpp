@@ -13,6 +13,7 @@
 #include "firmware/protocol/joint_pdo.hpp"
 #include "firmware/protocol/nmt.hpp"
 #include "firmware/protocol/object_dictionary.hpp"
+#include "firmware/protocol/od_entry.hpp"
 #include "firmware/protocol/od_result.hpp"
 #include "firmware/protocol/sdo_server.hpp"
 #include "hal/agent_link.hpp"

@@ -1,82 +1,25 @@
-// A small, fixed CANopen object dictionary (CiA 301 §7.4): entries of index, sub-index,
-// data type (1, 2 or 4 bytes, signed or unsigned), access and an allowed value range, with
-// the value stored in the entry. A node declares its entries once at construction (the
-// capacity is a template parameter, checked) and reads its parameters from here, so a
-// write over SDO takes effect at the next use. Entries are kept sorted and found by binary
-// search. Reads and writes on behalf of a client (read(), write()) answer an OdResult,
-// which od_result.hpp maps to the SDO abort code.
+// A small, fixed CANopen object dictionary (CiA 301 §7.4) of OdEntry (od_entry.hpp). A node
+// declares its entries once at construction (the capacity is a template parameter,
+// checked), then seals it. Entries are kept sorted and found by binary search. Three ways in:
+//  - typed keys (OdKey<T>): get(key) returns a T, the entry's type checked, for set-up and
+//    for a node re-reading its parameters;
+//  - typed slots (OdSlot<T>, resolved once from a key after seal()): where an entry sits,
+//    so a node's fast paths read and publish their process data without a search;
+//  - a client's read() and write() (the SDO server's), answered with an OdResult that
+//    od_result.hpp maps to the abort code.
+// revision() moves on every write except publish(): a node caching its parameters reads
+// them again when it moved, so a write over SDO takes effect at the next use.
 #pragma once
 
+#include "firmware/protocol/od_entry.hpp"
 #include "firmware/protocol/od_result.hpp"
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 namespace antsm::protocol {
-
-enum class OdType : std::uint8_t { kU8, kU16, kU32, kI8, kI16, kI32 };
-enum class OdAccess : std::uint8_t { kReadOnly, kReadWrite, kWriteOnly, kConst };
-
-constexpr std::size_t od_size(OdType t) {
-  switch (t) {
-    case OdType::kU8:
-    case OdType::kI8:
-      return 1;
-    case OdType::kU16:
-    case OdType::kI16:
-      return 2;
-    case OdType::kU32:
-    case OdType::kI32:
-      return 4;
-  }
-  return 4;
-}
-
-constexpr bool od_signed(OdType t) {
-  return t == OdType::kI8 || t == OdType::kI16 || t == OdType::kI32;
-}
-
-struct OdEntry {
-  std::uint16_t index = 0;
-  std::uint8_t sub = 0;
-  OdType type = OdType::kU8;
-  OdAccess access = OdAccess::kReadOnly;
-  std::int64_t min = 0;
-  std::int64_t max = 0;
-  std::int64_t value = 0;
-};
-
-// Raw little-endian bytes <-> value of a type (sign-extended for the signed types).
-constexpr std::int64_t od_from_raw(OdType t, std::uint32_t raw) {
-  switch (t) {
-    case OdType::kI8:
-      return static_cast<std::int8_t>(static_cast<std::uint8_t>(raw & 0xFFU));
-    case OdType::kI16:
-      return static_cast<std::int16_t>(static_cast<std::uint16_t>(raw & 0xFFFFU));
-    case OdType::kI32:
-      return static_cast<std::int32_t>(raw);
-    case OdType::kU8:
-      return raw & 0xFFU;
-    case OdType::kU16:
-      return raw & 0xFFFFU;
-    case OdType::kU32:
-      return raw;
-  }
-  return raw;
-}
-
-constexpr std::uint32_t od_to_raw(OdType t, std::int64_t v) {
-  const auto bits = static_cast<std::uint64_t>(v);
-  switch (od_size(t)) {
-    case 1:
-      return static_cast<std::uint32_t>(bits & 0xFFU);
-    case 2:
-      return static_cast<std::uint32_t>(bits & 0xFFFFU);
-    default:
-      return static_cast<std::uint32_t>(bits & 0xFFFFFFFFU);
-  }
-}
 
 // An upload's answer: the result and, when kOk, the entry's bytes (little-endian) and size.
 struct OdRead {
@@ -86,18 +29,39 @@ struct OdRead {
 };
 
 template <std::size_t Capacity>
-class ObjectDictionary {
+class ObjectDictionary;
+
+// Where one entry sits in a sealed dictionary, with its value's type. Made only by
+// ObjectDictionary::slot(); an invalid slot reads 0 and publishes nothing.
+template <OdValue T>
+class OdSlot {
  public:
-  // Declares an entry; false if full or the (index, sub) exists (a node's set-up bug, which
-  // its constructor turns into a failed self-test).
+  constexpr OdSlot() = default;
+  constexpr bool valid() const { return pos_ != kNone; }
+
+ private:
+  template <std::size_t Capacity>
+  friend class ObjectDictionary;
+  static constexpr std::uint16_t kNone = 0xFFFF;
+  constexpr explicit OdSlot(std::uint16_t pos) : pos_(pos) {}
+  std::uint16_t pos_ = kNone;
+};
+
+template <std::size_t Capacity>
+class ObjectDictionary {
+  static_assert(Capacity < 0xFFFF, "slots hold 16-bit positions");
+
+ public:
+  // Declares an entry; false if full, sealed, or the (index, sub) exists (a node's set-up
+  // bug, which its constructor turns into a failed self-test).
   bool add(const OdEntry& e) {
-    if (count_ >= Capacity || find(e.index, e.sub) != nullptr || e.min > e.max) {
+    if (sealed_ || count_ >= Capacity || find(e.index, e.sub) != nullptr || e.min > e.max) {
       ok_ = false;
       return false;
     }
-    // Kept sorted by (index, sub): a node looks objects up every cycle (binary search).
+    // Kept sorted by (index, sub) for the binary search of keys and client requests.
     std::size_t k = count_;
-    for (; k > 0 && key(entries_[k - 1]) > key(e); --k) {
+    for (; k > 0 && sort_key(entries_[k - 1]) > sort_key(e); --k) {
       entries_[k] = entries_[k - 1];
     }
     entries_[k] = e;
@@ -105,6 +69,8 @@ class ObjectDictionary {
     return true;
   }
   bool ok() const { return ok_; }
+  // No entries after this, so the positions slots point at never move.
+  void seal() { sealed_ = true; }
 
   const OdEntry* find(std::uint16_t index, std::uint8_t sub) const {
     const std::size_t k = locate(index, sub);
@@ -128,6 +94,50 @@ class ObjectDictionary {
     OdEntry* e = find_entry(index, sub);
     return e != nullptr && store(*e, v) == OdResult::kOk;
   }
+
+  // Typed, by key (a search). get() answers 0 if there is no entry of that key and type.
+  template <OdValue T>
+  bool holds(OdKey<T> key) const {
+    const OdEntry* e = find(key.index, key.sub);
+    return e != nullptr && e->type == od_type_of<T>();
+  }
+  template <OdValue T>
+  T get(OdKey<T> key) const {
+    const OdEntry* e = find(key.index, key.sub);
+    return e != nullptr && e->type == od_type_of<T>() ? narrow<T>(e->value) : T{};
+  }
+  template <OdValue T>
+  OdResult set(OdKey<T> key, std::type_identity_t<T> v) {
+    OdEntry* e = find_entry(key.index, key.sub);
+    if (e == nullptr) {
+      return missing(key.index);
+    }
+    return e->type == od_type_of<T>() ? store(*e, v) : OdResult::kTypeMismatch;
+  }
+
+  // Typed, by slot (no search). A slot is resolved only in a sealed dictionary.
+  template <OdValue T>
+  OdSlot<T> slot(OdKey<T> key) const {
+    const std::size_t k = locate(key.index, key.sub);
+    const bool found = sealed_ && k < count_ && entries_[k].type == od_type_of<T>();
+    return found ? OdSlot<T>(static_cast<std::uint16_t>(k)) : OdSlot<T>{};
+  }
+  template <OdValue T>
+  T get(OdSlot<T> s) const {
+    return s.pos_ < count_ ? narrow<T>(entries_[s.pos_].value) : T{};
+  }
+  // The node's own process data (statusword, actual values, the target it was sent): range
+  // checked like set(), but no change of configuration, so revision() stays.
+  template <OdValue T>
+  bool publish(OdSlot<T> s, std::type_identity_t<T> v) {
+    if (s.pos_ >= count_ || in_range(entries_[s.pos_], v) != OdResult::kOk) {
+      return false;
+    }
+    entries_[s.pos_].value = v;
+    return true;
+  }
+
+  std::uint32_t revision() const { return revision_; }
 
   // A client's upload: the entry's value as its bytes, unless it is missing or write-only.
   OdRead read(std::uint16_t index, std::uint8_t sub) const {
@@ -167,16 +177,25 @@ class ObjectDictionary {
   const OdEntry& at(std::size_t k) const { return entries_[k]; }
 
  private:
-  // Every write ends here, so the range is enforced in one place.
-  static OdResult store(OdEntry& e, std::int64_t v) {
+  static OdResult in_range(const OdEntry& e, std::int64_t v) {
     if (v > e.max) {
       return OdResult::kValueTooHigh;
     }
-    if (v < e.min) {
-      return OdResult::kValueTooLow;
+    return v < e.min ? OdResult::kValueTooLow : OdResult::kOk;
+  }
+  // Every write but publish() ends here.
+  OdResult store(OdEntry& e, std::int64_t v) {
+    const OdResult r = in_range(e, v);
+    if (r == OdResult::kOk) {
+      e.value = v;
+      ++revision_;
     }
-    e.value = v;
-    return OdResult::kOk;
+    return r;
+  }
+  // The one conversion from the stored value to its C++ type; the entry's type was checked.
+  template <OdValue T>
+  static T narrow(std::int64_t v) {
+    return static_cast<T>(v);
   }
   OdResult missing(std::uint16_t index) const {
     return has_index(index) ? OdResult::kNoSubIndex : OdResult::kNoObject;
@@ -186,18 +205,18 @@ class ObjectDictionary {
     return k < count_ ? &entries_[k] : nullptr;
   }
 
-  static constexpr std::uint32_t key(const OdEntry& e) { return key(e.index, e.sub); }
-  static constexpr std::uint32_t key(std::uint16_t index, std::uint8_t sub) {
+  static constexpr std::uint32_t sort_key(const OdEntry& e) { return sort_key(e.index, e.sub); }
+  static constexpr std::uint32_t sort_key(std::uint16_t index, std::uint8_t sub) {
     return (static_cast<std::uint32_t>(index) << 8U) | sub;
   }
 
   std::size_t locate(std::uint16_t index, std::uint8_t sub) const {
-    const std::uint32_t wanted = key(index, sub);
+    const std::uint32_t wanted = sort_key(index, sub);
     std::size_t lo = 0;
     std::size_t hi = count_;
     while (lo < hi) {
       const std::size_t mid = lo + (hi - lo) / 2;
-      const std::uint32_t k = key(entries_[mid]);
+      const std::uint32_t k = sort_key(entries_[mid]);
       if (k == wanted) {
         return mid;
       }
@@ -212,7 +231,9 @@ class ObjectDictionary {
 
   std::array<OdEntry, Capacity> entries_{};
   std::size_t count_ = 0;
+  std::uint32_t revision_ = 0;
   bool ok_ = true;
+  bool sealed_ = false;
 };
 
 }  // namespace antsm::protocol

@@ -15,7 +15,7 @@ inline constexpr std::uint32_t kUnsupportedAccess = 0x06010000;
 inline constexpr std::uint32_t kWriteOnly = 0x06010001;  // attempt to read a write-only
 inline constexpr std::uint32_t kReadOnly = 0x06010002;   // attempt to write a read-only
 inline constexpr std::uint32_t kNoObject = 0x06020000;
-inline constexpr std::uint32_t kLengthMismatch = 0x06070010;
+inline constexpr std::uint32_t kLengthMismatch = 0x06070010;  // or data type mismatch
 inline constexpr std::uint32_t kLengthTooHigh = 0x06070012;
 inline constexpr std::uint32_t kLengthTooLow = 0x06070013;
 inline constexpr std::uint32_t kNoSubIndex = 0x06090011;
@@ -35,7 +35,8 @@ enum class OdResult : std::uint8_t {
   kLengthTooLow,
   kValueTooHigh,  // outside the entry's range
   kValueTooLow,
-  kDeviceState,  // the node refuses the write in its present state
+  kDeviceState,   // the node refuses the write in its present state
+  kTypeMismatch,  // a typed write of another type than the entry's
 };
 
 constexpr std::uint32_t sdo_abort_code(OdResult r) {
@@ -60,6 +61,8 @@ constexpr std::uint32_t sdo_abort_code(OdResult r) {
       return sdo_abort::kValueTooLow;
     case OdResult::kDeviceState:
       return sdo_abort::kDeviceState;
+    case OdResult::kTypeMismatch:
+      return sdo_abort::kLengthMismatch;
   }
   return sdo_abort::kUnsupportedAccess;  // unreachable: every result is mapped above
 }

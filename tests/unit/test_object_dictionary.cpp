@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdint>
+#include <type_traits>
+
 namespace antsm::protocol {
 namespace {
 
@@ -58,6 +62,81 @@ TEST(ObjectDictionary, ClientWritesAreCheckedInCiA301Order) {
   EXPECT_EQ(od.get(0x6071), -500);
   EXPECT_EQ(od.write(0x2000, 0, 1, 1, true), OdResult::kOk);
   EXPECT_EQ(od.write(0x1017, 1, 5, 2, true), OdResult::kNoSubIndex);
+}
+
+constexpr OdKey<std::uint16_t> kHeartbeat{0x1017};
+constexpr OdKey<std::int16_t> kTarget{0x6071};
+constexpr OdKey<std::uint32_t> kVendor{0x1018, 1};
+
+TEST(ObjectDictionary, TypedKeysReadTheEntryAsItsType) {
+  auto od = dictionary();
+  ASSERT_EQ(od.set(kTarget, -500), OdResult::kOk);
+  static_assert(std::is_same_v<decltype(od.get(kTarget)), std::int16_t>);
+  EXPECT_EQ(od.get(kTarget), -500);
+  EXPECT_EQ(od.get(kVendor), 0x12345678U);
+  // Another type than the entry's, or no entry: 0, and holds() says so.
+  constexpr OdKey<std::uint16_t> target_as_u16{0x6071};
+  EXPECT_TRUE(od.holds(kTarget));
+  EXPECT_FALSE(od.holds(target_as_u16));
+  EXPECT_EQ(od.get(target_as_u16), 0);
+  EXPECT_EQ(od.get(OdKey<std::uint8_t>{0x1234}), 0);
+  EXPECT_EQ(od.set(target_as_u16, 5), OdResult::kTypeMismatch);
+  EXPECT_EQ(od.set(kTarget, 1001), OdResult::kValueTooHigh);
+  EXPECT_EQ(od.set(OdKey<std::uint8_t>{0x1018, 9}, 1), OdResult::kNoSubIndex);
+  EXPECT_EQ(od.get(kTarget), -500);
+}
+
+TEST(ObjectDictionary, SlotsNeedASealedDictionaryAndPublishWithinRange) {
+  auto od = dictionary();
+  EXPECT_FALSE(od.slot(kTarget).valid());  // positions may still move
+  od.seal();
+  EXPECT_FALSE(od.add({0x2001, 0, OdType::kU8, OdAccess::kReadWrite, 0, 1, 0}));
+  EXPECT_FALSE(od.ok());
+  const OdSlot<std::int16_t> target = od.slot(kTarget);
+  ASSERT_TRUE(target.valid());
+  EXPECT_FALSE(od.slot(OdKey<std::uint16_t>{0x6071}).valid());  // wrong type
+  EXPECT_FALSE(od.slot(OdKey<std::uint16_t>{0x1234}).valid());
+  EXPECT_TRUE(od.publish(target, 250));
+  EXPECT_EQ(od.get(target), 250);
+  EXPECT_EQ(od.get(kTarget), 250);  // the same entry
+  EXPECT_FALSE(od.publish(target, -1001));
+  EXPECT_EQ(od.get(target), 250);
+  const OdSlot<std::int16_t> invalid;
+  EXPECT_FALSE(od.publish(invalid, 1));
+  EXPECT_EQ(od.get(invalid), 0);
+}
+
+TEST(ObjectDictionary, RevisionMovesOnConfigurationWritesOnly) {
+  auto od = dictionary();
+  od.seal();
+  const std::uint32_t r0 = od.revision();
+  EXPECT_TRUE(od.publish(od.slot(kTarget), 100));  // process data: no change of configuration
+  EXPECT_EQ(od.revision(), r0);
+  EXPECT_FALSE(od.set(0x1017, 0, 0x10000));  // refused writes change nothing
+  EXPECT_NE(od.write(0x1017, 0, 5, 2, false), OdResult::kOk);
+  EXPECT_EQ(od.revision(), r0);
+  EXPECT_TRUE(od.set(0x1017, 0, 200));
+  EXPECT_EQ(od.revision(), r0 + 1);
+  EXPECT_EQ(od.set(kHeartbeat, 300), OdResult::kOk);
+  EXPECT_EQ(od.revision(), r0 + 2);
+  EXPECT_EQ(od.write(0x1017, 0, 400, 2, true), OdResult::kOk);
+  EXPECT_EQ(od.revision(), r0 + 3);
+  EXPECT_EQ(od.get(kHeartbeat), 400);
+}
+
+TEST(OdRow, TakesItsTypeFromTheKeyAndTablesAreChecked) {
+  constexpr OdRow full = od_row("Producer heartbeat time", kHeartbeat, OdAccess::kReadWrite, 100);
+  static_assert(full.entry.type == OdType::kU16 && full.entry.min == 0 &&
+                full.entry.max == 0xFFFF && full.entry.value == 100);
+  constexpr OdRow target = od_row("Target torque", kTarget, OdAccess::kReadWrite, -800, 800, 0);
+  static_assert(target.entry.type == OdType::kI16 && target.entry.min == -800);
+  static_assert(od_table_valid(std::array{full, target}));
+  static_assert(!od_table_valid(std::array{full, full}));  // one key twice
+  constexpr OdRow too_wide = od_row("Target torque", kTarget, OdAccess::kReadWrite, 0, 40000, 0);
+  static_assert(!od_table_valid(std::array{too_wide}));  // beyond INT16
+  constexpr OdRow outside = od_row("Heartbeat", kHeartbeat, OdAccess::kReadWrite, 10, 20, 5);
+  static_assert(!od_table_valid(std::array{outside}));  // default outside its range
+  static_assert(od_type_min(OdType::kI8) == -128 && od_type_max(OdType::kU32) == 0xFFFFFFFF);
 }
 
 }  // namespace

@@ -1,0 +1,162 @@
+// What an object-dictionary entry is (CiA 301 §7.4.3, §7.4.7): index, sub-index, data type
+// (1, 2 or 4 bytes, signed or unsigned), access, allowed range and value; its bytes on the
+// wire; and the two typed descriptions built on it:
+//  - OdKey<T>: an entry's index and sub-index with the C++ type of its value, so a node reads
+//    a T (ObjectDictionary::get(key)) instead of casting an int64_t at each use;
+//  - OdRow: one line of a device's table of objects (name, key, access, limits, default).
+//    A device lists its rows once; the same rows build its dictionary and are what a
+//    generator reads for the EDS (CiA 306) and the README table. od_row() takes the type
+//    from the key, so a row and the key a node reads it with cannot disagree.
+#pragma once
+
+#include <array>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
+namespace antsm::protocol {
+
+enum class OdType : std::uint8_t { kU8, kU16, kU32, kI8, kI16, kI32 };
+enum class OdAccess : std::uint8_t { kReadOnly, kReadWrite, kWriteOnly, kConst };
+
+constexpr std::size_t od_size(OdType t) {
+  switch (t) {
+    case OdType::kU8:
+    case OdType::kI8:
+      return 1;
+    case OdType::kU16:
+    case OdType::kI16:
+      return 2;
+    case OdType::kU32:
+    case OdType::kI32:
+      return 4;
+  }
+  return 4;
+}
+
+constexpr bool od_signed(OdType t) {
+  return t == OdType::kI8 || t == OdType::kI16 || t == OdType::kI32;
+}
+
+struct OdEntry {
+  std::uint16_t index = 0;
+  std::uint8_t sub = 0;
+  OdType type = OdType::kU8;
+  OdAccess access = OdAccess::kReadOnly;
+  std::int64_t min = 0;
+  std::int64_t max = 0;
+  std::int64_t value = 0;
+};
+
+// Raw little-endian bytes <-> value of a type (sign-extended for the signed types).
+constexpr std::int64_t od_from_raw(OdType t, std::uint32_t raw) {
+  switch (t) {
+    case OdType::kI8:
+      return static_cast<std::int8_t>(static_cast<std::uint8_t>(raw & 0xFFU));
+    case OdType::kI16:
+      return static_cast<std::int16_t>(static_cast<std::uint16_t>(raw & 0xFFFFU));
+    case OdType::kI32:
+      return static_cast<std::int32_t>(raw);
+    case OdType::kU8:
+      return raw & 0xFFU;
+    case OdType::kU16:
+      return raw & 0xFFFFU;
+    case OdType::kU32:
+      return raw;
+  }
+  return raw;
+}
+
+constexpr std::uint32_t od_to_raw(OdType t, std::int64_t v) {
+  const auto bits = static_cast<std::uint64_t>(v);
+  switch (od_size(t)) {
+    case 1:
+      return static_cast<std::uint32_t>(bits & 0xFFU);
+    case 2:
+      return static_cast<std::uint32_t>(bits & 0xFFFFU);
+    default:
+      return static_cast<std::uint32_t>(bits & 0xFFFFFFFFU);
+  }
+}
+
+// The C++ types an entry can hold, one per OdType.
+template <typename T>
+concept OdValue = std::same_as<T, std::uint8_t> || std::same_as<T, std::uint16_t> ||
+    std::same_as<T, std::uint32_t> || std::same_as<T, std::int8_t> ||
+    std::same_as<T, std::int16_t> || std::same_as<T, std::int32_t>;
+
+template <OdValue T>
+constexpr OdType od_type_of() {
+  if constexpr (std::same_as<T, std::uint8_t>) {
+    return OdType::kU8;
+  } else if constexpr (std::same_as<T, std::uint16_t>) {
+    return OdType::kU16;
+  } else if constexpr (std::same_as<T, std::uint32_t>) {
+    return OdType::kU32;
+  } else if constexpr (std::same_as<T, std::int8_t>) {
+    return OdType::kI8;
+  } else if constexpr (std::same_as<T, std::int16_t>) {
+    return OdType::kI16;
+  } else {
+    return OdType::kI32;
+  }
+}
+
+// The values a type can hold (what a range must stay within).
+constexpr std::int64_t od_type_min(OdType t) {
+  return od_signed(t) ? -(std::int64_t{1} << (8U * od_size(t) - 1U)) : 0;
+}
+constexpr std::int64_t od_type_max(OdType t) {
+  return od_signed(t) ? (std::int64_t{1} << (8U * od_size(t) - 1U)) - 1
+                      : (std::int64_t{1} << (8U * od_size(t))) - 1;
+}
+
+template <OdValue T>
+struct OdKey {
+  constexpr explicit OdKey(std::uint16_t i, std::uint8_t s = 0) : index(i), sub(s) {}
+  std::uint16_t index;
+  std::uint8_t sub;
+};
+
+struct OdRow {
+  const char* name = "";  // the EDS ParameterName
+  OdEntry entry;
+};
+
+// A row with its range; `min` and `max` are wider than T so a range may come from set-up
+// values (the target torque's follows the configured maximum).
+template <OdValue T>
+constexpr OdRow od_row(const char* name, OdKey<T> key, OdAccess access, std::int64_t min,
+                       std::int64_t max, std::type_identity_t<T> value) {
+  return {name, {key.index, key.sub, od_type_of<T>(), access, min, max, value}};
+}
+// A row whose range is everything its type holds.
+template <OdValue T>
+constexpr OdRow od_row(const char* name, OdKey<T> key, OdAccess access,
+                       std::type_identity_t<T> value) {
+  return od_row(name, key, access, std::numeric_limits<T>::min(), std::numeric_limits<T>::max(),
+                value);
+}
+
+// A table a dictionary can be built from and an EDS written of: unique keys, ranges within
+// their types and not empty, defaults within their ranges.
+template <std::size_t N>
+constexpr bool od_table_valid(const std::array<OdRow, N>& rows) {
+  for (std::size_t k = 0; k < N; ++k) {
+    const OdEntry& e = rows[k].entry;
+    if (e.min > e.max || e.min < od_type_min(e.type) || e.max > od_type_max(e.type) ||
+        e.value < e.min || e.value > e.max) {
+      return false;
+    }
+    for (std::size_t j = 0; j < k; ++j) {
+      if (rows[j].entry.index == e.index && rows[j].entry.sub == e.sub) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace antsm::protocol
