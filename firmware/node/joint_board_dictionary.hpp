@@ -1,10 +1,15 @@
 // The object dictionary of a joint board (CiA 301 communication objects, CiA 402 drive
 // objects, manufacturer objects 0x2110-0x2124) with its defaults. Units: torques in per
 // mille of the motor rated torque 0x6076 (mN m), positions in encoder increments.
+// joint_board_objects() is the one table of the board's objects: it builds the dictionary
+// and is what a generator reads for the EDS and the README table (joint_board_table()).
+// The typed keys in `entry` are how the board reads and writes its objects.
 #pragma once
 
 #include "firmware/protocol/object_dictionary.hpp"
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace antsm::node {
@@ -44,6 +49,41 @@ inline constexpr std::uint16_t kCommandSlot = 0x2124;        // this joint's slo
 inline constexpr std::uint32_t kDeviceTypeServoDrive = 0x00020192;  // CiA 402, servo drive
 }  // namespace od
 
+namespace entry {
+using protocol::OdKey;
+inline constexpr OdKey<std::uint32_t> kDeviceType{od::kDeviceType};
+inline constexpr OdKey<std::uint8_t> kErrorRegister{od::kErrorRegister};
+inline constexpr OdKey<std::uint32_t> kCyclePeriod{od::kCyclePeriod};
+inline constexpr OdKey<std::uint16_t> kProducerHeartbeat{od::kProducerHeartbeat};
+inline constexpr OdKey<std::uint8_t> kIdentityEntries{od::kIdentity, 0};
+inline constexpr OdKey<std::uint32_t> kVendorId{od::kIdentity, 1};
+inline constexpr OdKey<std::uint32_t> kProductCode{od::kIdentity, 2};
+inline constexpr OdKey<std::uint32_t> kRevisionNumber{od::kIdentity, 3};
+inline constexpr OdKey<std::uint32_t> kSerialNumber{od::kIdentity, 4};
+inline constexpr OdKey<std::uint32_t> kRpdo1CobId{od::kRpdo1Communication, 1};
+inline constexpr OdKey<std::uint8_t> kRpdo1Transmission{od::kRpdo1Communication, 2};
+inline constexpr OdKey<std::uint16_t> kControlword{od::kControlword};
+inline constexpr OdKey<std::uint16_t> kStatusword{od::kStatusword};
+inline constexpr OdKey<std::int8_t> kModeOfOperation{od::kModeOfOperation};
+inline constexpr OdKey<std::int8_t> kModeDisplay{od::kModeDisplay};
+inline constexpr OdKey<std::int32_t> kPositionActual{od::kPositionActual};
+inline constexpr OdKey<std::int16_t> kTargetTorque{od::kTargetTorque};
+inline constexpr OdKey<std::uint16_t> kMaxTorque{od::kMaxTorque};
+inline constexpr OdKey<std::int16_t> kTorqueActual{od::kTorqueActual};
+inline constexpr OdKey<std::uint32_t> kRatedTorque{od::kRatedTorque};
+inline constexpr OdKey<std::uint8_t> kSoftwareLimitEntries{od::kSoftwareLimits, 0};
+inline constexpr OdKey<std::int32_t> kPositionMin{od::kSoftwareLimits, 1};
+inline constexpr OdKey<std::int32_t> kPositionMax{od::kSoftwareLimits, 2};
+inline constexpr OdKey<std::uint32_t> kEncoderIncrements{od::kEncoderResolution, 1};
+inline constexpr OdKey<std::int16_t> kVelocity16{od::kVelocity16};
+inline constexpr OdKey<std::uint16_t> kVelocityFilter{od::kVelocityFilter};
+inline constexpr OdKey<std::uint8_t> kWatchdogPeriods{od::kWatchdogPeriods};
+inline constexpr OdKey<std::uint8_t> kWatchdogReaction{od::kWatchdogReaction};
+inline constexpr OdKey<std::uint16_t> kBrakeDamping{od::kBrakeDamping};
+inline constexpr OdKey<std::uint16_t> kBrakeTorqueCap{od::kBrakeTorqueCap};
+inline constexpr OdKey<std::uint8_t> kCommandSlot{od::kCommandSlot};
+}  // namespace entry
+
 // Defaults that a project's set-up (or an SDO client) overrides: the Phantom Omni joint 1
 // of Table 3.4 (0.30 N m) with a 15,000-count encoder.
 struct JointBoardDefaults {
@@ -68,50 +108,74 @@ struct JointBoardDefaults {
   std::uint16_t brake_cap_permille = 300;
 };
 
-inline bool build_joint_board_dictionary(JointBoardDictionary& d, const JointBoardDefaults& v) {
-  using protocol::OdAccess;
-  using protocol::OdType;
-  constexpr std::int64_t kU32 = 0xFFFFFFFF;
-  bool ok = true;
-  const auto add = [&](std::uint16_t i, std::uint8_t s, OdType t, OdAccess a, std::int64_t lo,
-                       std::int64_t hi, std::int64_t val) {
-    ok = d.add({i, s, t, a, lo, hi, val}) && ok;
-  };
-  add(od::kDeviceType, 0, OdType::kU32, OdAccess::kConst, 0, kU32, od::kDeviceTypeServoDrive);
-  add(od::kErrorRegister, 0, OdType::kU8, OdAccess::kReadOnly, 0, 0xFF, 0);
-  add(od::kCyclePeriod, 0, OdType::kU32, OdAccess::kReadWrite, 100, 1'000'000, v.cycle_us);
-  add(od::kProducerHeartbeat, 0, OdType::kU16, OdAccess::kReadWrite, 0, 0xFFFF, v.heartbeat_ms);
-  add(od::kIdentity, 0, OdType::kU8, OdAccess::kConst, 4, 4, 4);
-  add(od::kIdentity, 1, OdType::kU32, OdAccess::kReadOnly, 0, kU32, v.vendor_id);
-  add(od::kIdentity, 2, OdType::kU32, OdAccess::kReadOnly, 0, kU32, v.product_code);
-  add(od::kIdentity, 3, OdType::kU32, OdAccess::kReadOnly, 0, kU32, v.revision);
-  add(od::kIdentity, 4, OdType::kU32, OdAccess::kReadOnly, 0, kU32, v.serial);
-  add(od::kRpdo1Communication, 1, OdType::kU32, OdAccess::kReadWrite, 0x181, 0x7FF, v.rpdo_cob_id);
+// The table: one row per object, handed to `row` in turn (so building the dictionary
+// needs no copy of the whole table). Ranges are the full range of the type unless given.
+template <typename Row>
+constexpr void joint_board_objects(const JointBoardDefaults& v, Row&& row) {
+  using protocol::od_row;
+  using enum protocol::OdAccess;
+  row(od_row("Device type", entry::kDeviceType, kConst, od::kDeviceTypeServoDrive));
+  row(od_row("Error register", entry::kErrorRegister, kReadOnly, 0));
+  row(od_row("Communication cycle period", entry::kCyclePeriod, kReadWrite, 100, 1'000'000,
+             v.cycle_us));
+  row(od_row("Producer heartbeat time", entry::kProducerHeartbeat, kReadWrite, v.heartbeat_ms));
+  row(od_row("Identity: highest sub-index", entry::kIdentityEntries, kConst, 4, 4, 4));
+  row(od_row("Vendor-ID", entry::kVendorId, kReadOnly, v.vendor_id));
+  row(od_row("Product code", entry::kProductCode, kReadOnly, v.product_code));
+  row(od_row("Revision number", entry::kRevisionNumber, kReadOnly, v.revision));
+  row(od_row("Serial number", entry::kSerialNumber, kReadOnly, v.serial));
+  row(od_row("RPDO1 COB-ID", entry::kRpdo1CobId, kReadWrite, 0x181, 0x7FF, v.rpdo_cob_id));
   // 241-253 are reserved; the board treats every value below 254 as synchronous.
-  add(od::kRpdo1Communication, 2, OdType::kU8, OdAccess::kReadWrite, 0, 0xFF, v.rpdo_transmission);
-  add(od::kControlword, 0, OdType::kU16, OdAccess::kReadWrite, 0, 0xFFFF, 0);
-  add(od::kStatusword, 0, OdType::kU16, OdAccess::kReadOnly, 0, 0xFFFF, 0);
-  add(od::kModeOfOperation, 0, OdType::kI8, OdAccess::kReadWrite, 10, 10, 10);
-  add(od::kModeDisplay, 0, OdType::kI8, OdAccess::kReadOnly, -128, 127, 10);
-  add(od::kPositionActual, 0, OdType::kI32, OdAccess::kReadOnly, INT32_MIN, INT32_MAX, 0);
-  add(od::kTargetTorque, 0, OdType::kI16, OdAccess::kReadWrite, -v.max_torque_permille,
-      v.max_torque_permille, 0);
-  add(od::kMaxTorque, 0, OdType::kU16, OdAccess::kReadWrite, 0, 3000, v.max_torque_permille);
-  add(od::kTorqueActual, 0, OdType::kI16, OdAccess::kReadOnly, -32768, 32767, 0);
-  add(od::kRatedTorque, 0, OdType::kU32, OdAccess::kReadWrite, 1, 100'000, v.rated_torque_mnm);
-  add(od::kSoftwareLimits, 0, OdType::kU8, OdAccess::kConst, 2, 2, 2);
-  add(od::kSoftwareLimits, 1, OdType::kI32, OdAccess::kReadWrite, INT32_MIN, INT32_MAX,
-      v.position_min);
-  add(od::kSoftwareLimits, 2, OdType::kI32, OdAccess::kReadWrite, INT32_MIN, INT32_MAX,
-      v.position_max);
-  add(od::kEncoderResolution, 1, OdType::kU32, OdAccess::kReadWrite, 1, 1 << 24, v.encoder_counts);
-  add(od::kVelocity16, 0, OdType::kI16, OdAccess::kReadOnly, -32768, 32767, 0);
-  add(od::kVelocityFilter, 0, OdType::kU16, OdAccess::kReadWrite, 0, 0xFFFF, v.velocity_filter_us);
-  add(od::kWatchdogPeriods, 0, OdType::kU8, OdAccess::kReadWrite, 1, 255, v.watchdog_periods);
-  add(od::kWatchdogReaction, 0, OdType::kU8, OdAccess::kReadWrite, 0, 1, v.watchdog_reaction);
-  add(od::kBrakeDamping, 0, OdType::kU16, OdAccess::kReadWrite, 0, 0xFFFF, v.brake_damping);
-  add(od::kBrakeTorqueCap, 0, OdType::kU16, OdAccess::kReadWrite, 0, 1000, v.brake_cap_permille);
-  add(od::kCommandSlot, 0, OdType::kU8, OdAccess::kReadWrite, 0, 2, v.slot);
+  row(od_row("RPDO1 transmission type", entry::kRpdo1Transmission, kReadWrite,
+             v.rpdo_transmission));
+  row(od_row("Controlword", entry::kControlword, kReadWrite, 0));
+  row(od_row("Statusword", entry::kStatusword, kReadOnly, 0));
+  row(od_row("Modes of operation", entry::kModeOfOperation, kReadWrite, 10, 10, 10));
+  row(od_row("Modes of operation display", entry::kModeDisplay, kReadOnly, 10));
+  row(od_row("Position actual value", entry::kPositionActual, kReadOnly, 0));
+  row(od_row("Target torque", entry::kTargetTorque, kReadWrite, -v.max_torque_permille,
+             v.max_torque_permille, 0));
+  row(od_row("Max torque", entry::kMaxTorque, kReadWrite, 0, 3000, v.max_torque_permille));
+  row(od_row("Torque actual value", entry::kTorqueActual, kReadOnly, 0));
+  row(od_row("Motor rated torque", entry::kRatedTorque, kReadWrite, 1, 100'000,
+             v.rated_torque_mnm));
+  row(od_row("Software position limit: highest sub-index", entry::kSoftwareLimitEntries, kConst, 2,
+             2, 2));
+  row(od_row("Min position limit", entry::kPositionMin, kReadWrite, v.position_min));
+  row(od_row("Max position limit", entry::kPositionMax, kReadWrite, v.position_max));
+  row(od_row("Encoder increments", entry::kEncoderIncrements, kReadWrite, 1, 1 << 24,
+             v.encoder_counts));
+  row(od_row("Velocity actual (mrad/s)", entry::kVelocity16, kReadOnly, 0));
+  row(od_row("Velocity filter time constant (us)", entry::kVelocityFilter, kReadWrite,
+             v.velocity_filter_us));
+  row(od_row("Watchdog periods", entry::kWatchdogPeriods, kReadWrite, 1, 255, v.watchdog_periods));
+  row(od_row("Watchdog reaction", entry::kWatchdogReaction, kReadWrite, 0, 1, v.watchdog_reaction));
+  row(od_row("Brake damping (mN m s/rad)", entry::kBrakeDamping, kReadWrite, v.brake_damping));
+  row(od_row("Brake torque cap", entry::kBrakeTorqueCap, kReadWrite, 0, 1000,
+             v.brake_cap_permille));
+  row(od_row("Command slot", entry::kCommandSlot, kReadWrite, 0, 2, v.slot));
+}
+
+inline constexpr std::size_t kJointBoardRows = [] {
+  std::size_t n = 0;
+  joint_board_objects(JointBoardDefaults{}, [&n](const protocol::OdRow& /*r*/) { ++n; });
+  return n;
+}();
+static_assert(kJointBoardRows <= kJointBoardObjects);
+
+// The table as an array (for a generator and the checks below; the board builds from rows).
+constexpr std::array<protocol::OdRow, kJointBoardRows> joint_board_table(
+    const JointBoardDefaults& v = {}) {
+  std::array<protocol::OdRow, kJointBoardRows> rows{};
+  std::size_t k = 0;
+  joint_board_objects(v, [&](const protocol::OdRow& r) { rows[k++] = r; });
+  return rows;
+}
+static_assert(protocol::od_table_valid(joint_board_table()));
+
+inline bool build_joint_board_dictionary(JointBoardDictionary& d, const JointBoardDefaults& v) {
+  bool ok = true;
+  joint_board_objects(v, [&](const protocol::OdRow& r) { ok = d.add(r.entry) && ok; });
   return ok && d.ok();
 }
 
