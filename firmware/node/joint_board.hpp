@@ -28,10 +28,15 @@
 // (switch on disabled, as 0x6007 option 2), so a restart needs the enable sequence again.
 // Invalid frames are counted and ignored: wrong DLC or out-of-range torques in the command
 // PDO (a missing command then shows as a watchdog expiry), malformed NMT, short SDO.
+// Parameters are read through typed keys into JointBoardParameters
+// (joint_board_parameters.hpp), again whenever the dictionary's revision moves; the process
+// data are published through slots found once. Neither path searches the dictionary.
 // Single precision (the board is a Cortex-M4F).
 #pragma once
 
 #include "firmware/node/joint_board_dictionary.hpp"
+#include "firmware/node/joint_board_parameters.hpp"
+#include "firmware/node/joint_board_process_data.hpp"
 #include "firmware/protocol/cia402_power.hpp"
 #include "firmware/protocol/emcy.hpp"
 #include "firmware/protocol/heartbeat.hpp"
@@ -41,10 +46,8 @@
 #include "hal/can_bus.hpp"
 #include "hal/joint_io.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 
 namespace antsm::node {
 
@@ -66,11 +69,17 @@ class JointBoard {
         io_(io),
         nmt_(node_id),
         sdo_(node_id),
-        dictionary_ok_(protocol::valid_node_id(node_id) && build_joint_board_dictionary(od_, d)) {}
+        od_(sealed_dictionary(d)),
+        pdo_(find_joint_board_process_data(od_)),
+        params_(read_joint_board_parameters(od_)),
+        params_revision_(od_.revision()),
+        dictionary_ok_(protocol::valid_node_id(node_id) && od_.ok() && pdo_.valid() &&
+                       params_.complete) {}
 
   // Power-on or reset: self-test, boot-up message, pre-operational. A failed self-test (bad
   // node-ID or dictionary) keeps the drive in not-ready-to-switch-on and the torque off.
   void boot(TimeNs now) {
+    refresh();
     io_.apply_torque(0.0F);
     applied_nm_ = 0.0F;
     last_sync_ns_ = now;
@@ -79,7 +88,7 @@ class JointBoard {
       power_.initialised();
     }
     send(nmt_.boot());
-    heartbeat_.set_period_ms(static_cast<std::uint16_t>(od_.get(od::kProducerHeartbeat)));
+    heartbeat_.set_period_ms(params_.heartbeat_ms);
     heartbeat_.due(now);  // the boot-up message counts as the first heartbeat
     periods_without_command_ = 0;
     last_counts_valid_ = false;
@@ -88,6 +97,7 @@ class JointBoard {
   }
 
   void on_frame(const hal::Frame& f, TimeNs now) {
+    refresh();
     const protocol::NmtResult n = nmt_.on_frame(f);
     if (n == protocol::NmtResult::kResetNodeRequested ||
         n == protocol::NmtResult::kResetCommRequested) {
@@ -107,8 +117,7 @@ class JointBoard {
       on_sync(now);
       return;
     }
-    if (f.id == static_cast<std::uint32_t>(od_.get(od::kRpdo1Communication, 1)) &&
-        nmt_.pdo_allowed()) {
+    if (f.id == params_.rpdo_cob_id && nmt_.pdo_allowed()) {
       on_command(f, now);
       return;
     }
@@ -117,6 +126,7 @@ class JointBoard {
       if (const auto r = sdo_.handle(f, od_, writable)) {
         send(*r);
       }
+      refresh();
       // A write may have lowered a limit (0x6072, 0x2123, 0x6076) under the torque applied
       // now, e.g. the watchdog's brake: limits take effect at once, not at the next SYNC.
       if (writable && applied_nm_ != 0.0F && last_counts_valid_) {
@@ -129,11 +139,12 @@ class JointBoard {
   // Without this check a master that stopped sending SYNC would leave the last torque
   // applied, since the period-counting watchdog only advances on SYNC.
   void on_tick(TimeNs now) {
-    heartbeat_.set_period_ms(static_cast<std::uint16_t>(od_.get(od::kProducerHeartbeat)));
+    refresh();
+    heartbeat_.set_period_ms(params_.heartbeat_ms);
     if (heartbeat_.due(now)) {
       send(protocol::heartbeat_frame(nmt_.node_id(), nmt_.state()));
     }
-    const TimeNs allowed = (od_.get(od::kWatchdogPeriods) + 1) * od_.get(od::kCyclePeriod) * 1000;
+    const TimeNs allowed = params_.watchdog_ns;
     if (power_.torque_enabled() && now - last_command_ns_ > allowed) {
       watchdog_expired(now);
     }
@@ -150,12 +161,13 @@ class JointBoard {
 
   // The fast loop: samples the encoder and updates the velocity estimate.
   void on_sample(TimeNs now) {
+    refresh();
     const std::int32_t counts = io_.encoder_counts();
     if (sample_valid_ && now > sample_ns_) {
       const float dt = static_cast<float>(now - sample_ns_) * 1e-9F;
       const float raw =
-          static_cast<float>(count_delta(counts, sample_counts_)) * counts_to_rad() / dt;
-      const float tau = static_cast<float>(od_.get(od::kVelocityFilter)) * 1e-6F;
+          static_cast<float>(count_delta(counts, sample_counts_)) * params_.counts_to_rad / dt;
+      const float tau = params_.velocity_filter_s;
       velocity_ = tau > 0.0F ? velocity_ + (dt / (tau + dt)) * (raw - velocity_) : raw;
     }
     sample_counts_ = counts;
@@ -173,10 +185,22 @@ class JointBoard {
   float velocity_rad_s() const { return velocity_; }
 
  private:
-  float counts_to_rad() const {
-    return 2.0F * std::numbers::pi_v<float> /
-           static_cast<float>(od_.get(od::kEncoderResolution, 1));
+  // Sealed, so the slots found in it stay where they point. A failed build shows in ok().
+  static JointBoardDictionary sealed_dictionary(const JointBoardDefaults& d) {
+    JointBoardDictionary od;
+    build_joint_board_dictionary(od, d);
+    od.seal();
+    return od;
   }
+  // Any write but the board's own process data moves the revision: only then are the
+  // parameters read again, so a write takes effect at the next use without a search per use.
+  void refresh() {
+    if (od_.revision() != params_revision_) {
+      params_ = read_joint_board_parameters(od_);
+      params_revision_ = od_.revision();
+    }
+  }
+
   void measured_velocity() {
     if constexpr (hal::JointVelocitySensor<Io>) {
       if (io_.velocity_valid()) {
@@ -191,11 +215,8 @@ class JointBoard {
     return static_cast<std::int32_t>(static_cast<std::uint32_t>(now) -
                                      static_cast<std::uint32_t>(before));
   }
-  float rated_nm() const { return static_cast<float>(od_.get(od::kRatedTorque)) * 1e-3F; }
-
   void on_command(const hal::Frame& f, TimeNs now) {
-    const auto d =
-        protocol::decode_command(f, f.id, static_cast<std::uint16_t>(od_.get(od::kMaxTorque)));
+    const auto d = protocol::decode_command(f, f.id, params_.max_torque_permille);
     if (d.error != protocol::PdoError::kNone) {
       ++counters_.rejected_commands;
       return;
@@ -203,15 +224,15 @@ class JointBoard {
     ++counters_.commands;
     periods_without_command_ = 0;
     last_command_ns_ = now;
-    const auto slot = static_cast<std::size_t>(od_.get(od::kCommandSlot));
-    od_.set(od::kTargetTorque, 0, d.command.torque_permille[slot]);
-    od_.set(od::kControlword, 0, d.command.controlword);
+    // 0x6071's range is the set-up maximum, fixed: a target that a raised 0x6072 lets
+    // through is not stored there, and the previous target stays.
+    od_.publish(pdo_.target_torque, d.command.torque_permille[params_.command_slot]);
+    od_.publish(pdo_.controlword, d.command.controlword);
     power_.on_controlword(d.command.controlword);
     // Event-driven targets act at once; so does a controlword that leaves operation enabled
     // (disable operation, shutdown, quick stop), whatever the transmission type.
     // Without an angle from a SYNC yet, the position guard cannot judge: torque off.
-    const bool event_driven = od_.get(od::kRpdo1Communication, 2) >= 254;
-    if (last_counts_valid_ && (event_driven || !power_.torque_enabled())) {
+    if (last_counts_valid_ && (params_.event_driven || !power_.torque_enabled())) {
       apply_torque(last_counts_, now);
     } else if (!power_.torque_enabled()) {
       io_.apply_torque(0.0F);
@@ -226,28 +247,26 @@ class JointBoard {
     if (!power_.torque_enabled()) {
       last_command_ns_ = now;  // the time-based watchdog starts with operation enabled
     }
-    const TimeNs cycle_ns = od_.get(od::kCyclePeriod) * 1000;
+    const TimeNs cycle_ns = params_.cycle_ns;
     std::int32_t counts = 0;
     if (sample_valid_ && now - sample_ns_ <= cycle_ns) {  // the fast loop runs
       counts = sample_counts_;
     } else {
       counts = io_.encoder_counts();
-      const float period_s = static_cast<float>(cycle_ns) * 1e-9F;
       velocity_ = last_counts_valid_ ? static_cast<float>(count_delta(counts, last_counts_)) *
-                                           counts_to_rad() / period_s
+                                           params_.counts_to_rad / params_.cycle_s
                                      : 0.0F;
       measured_velocity();
     }
     last_counts_ = counts;
     last_counts_valid_ = true;
-    od_.set(od::kPositionActual, 0, counts);
+    od_.publish(pdo_.position_actual, counts);
     const protocol::Scaled16 v = protocol::to_velocity_units(velocity_);
-    od_.set(od::kVelocity16, 0, v.value);
+    od_.publish(pdo_.velocity, v.value);
     watchdog(now);
     apply_torque(counts, now);
     publish_statusword();
-    send(protocol::feedback_frame(
-        nmt_.node_id(), {counts, v.value, static_cast<std::uint16_t>(od_.get(od::kStatusword))}));
+    send(protocol::feedback_frame(nmt_.node_id(), {counts, v.value, od_.get(pdo_.statusword)}));
   }
 
   // NMT left operational (stop, pre-operational): no process data means no torque. As with
@@ -256,7 +275,7 @@ class JointBoard {
   void leave_operational() {
     io_.apply_torque(0.0F);
     applied_nm_ = 0.0F;
-    od_.set(od::kTargetTorque, 0, 0);
+    od_.publish(pdo_.target_torque, 0);
     if (power_.state() != protocol::PowerState::kFault &&
         power_.state() != protocol::PowerState::kFaultReactionActive) {
       power_.on_controlword(protocol::controlword::kDisableVoltageCmd);
@@ -269,7 +288,7 @@ class JointBoard {
       periods_without_command_ = 0;
       return;
     }
-    if (++periods_without_command_ <= od_.get(od::kWatchdogPeriods)) {
+    if (++periods_without_command_ <= params_.watchdog_periods) {
       return;
     }
     watchdog_expired(now);
@@ -286,19 +305,16 @@ class JointBoard {
   void apply_torque(std::int32_t counts, TimeNs now) {
     float tau = 0.0F;
     if (power_.torque_enabled()) {
-      const float max_nm = rated_nm() * static_cast<float>(od_.get(od::kMaxTorque)) * 1e-3F;
-      tau = protocol::from_permille(static_cast<std::int16_t>(od_.get(od::kTargetTorque)),
-                                    rated_nm());
+      const float max_nm = params_.max_nm;
+      tau = protocol::from_permille(od_.get(pdo_.target_torque), params_.rated_nm);
       tau = tau > max_nm ? max_nm : (tau < -max_nm ? -max_nm : tau);
-    } else if (power_.state() == protocol::PowerState::kFault &&
-               od_.get(od::kWatchdogReaction) == 1) {
-      const auto cap_permille = std::min(od_.get(od::kBrakeTorqueCap), od_.get(od::kMaxTorque));
-      const float cap = rated_nm() * static_cast<float>(cap_permille) * 1e-3F;
-      tau = -static_cast<float>(od_.get(od::kBrakeDamping)) * 1e-3F * velocity_;
+    } else if (power_.state() == protocol::PowerState::kFault && params_.brake) {
+      const float cap = params_.brake_cap_nm;
+      tau = params_.brake_gain * velocity_;
       tau = tau > cap ? cap : (tau < -cap ? -cap : tau);
     }
-    const bool below = counts < od_.get(od::kSoftwareLimits, 1);
-    const bool above = counts > od_.get(od::kSoftwareLimits, 2);
+    const bool below = counts < params_.position_min;
+    const bool above = counts > params_.position_max;
     outside_limit_ = below || above;
     if ((below && tau < 0.0F) || (above && tau > 0.0F)) {
       tau = 0.0F;  // never push further out
@@ -309,7 +325,7 @@ class JointBoard {
     }
     limit_reported_ = outside_limit_;
     applied_nm_ = tau;
-    od_.set(od::kTorqueActual, 0, protocol::to_permille(tau, rated_nm()).value);
+    od_.publish(pdo_.torque_actual, protocol::to_permille(tau, params_.rated_nm).value);
     io_.apply_torque(tau);
     if (power_.state() == protocol::PowerState::kQuickStopActive) {
       power_.quick_stop_done();  // option code 2: torque is off now, so the stop is complete
@@ -321,14 +337,14 @@ class JointBoard {
     if (outside_limit_) {
       info |= protocol::statusword::kInternalLimit;
     }
-    od_.set(od::kStatusword, 0, power_.statusword(info));
-    od_.set(od::kErrorRegister, 0,
-            power_.state() == protocol::PowerState::kFault ? error_register_ : 0);
+    od_.publish(pdo_.statusword, power_.statusword(info));
+    od_.publish(pdo_.error_register,
+                power_.state() == protocol::PowerState::kFault ? error_register_ : std::uint8_t{0});
   }
 
   void emergency(std::uint16_t code, std::uint8_t reg, TimeNs /*now*/) {
     error_register_ = reg;
-    od_.set(od::kErrorRegister, 0, reg);
+    od_.publish(pdo_.error_register, reg);
     if (!nmt_.emcy_allowed()) {
       return;
     }
@@ -336,7 +352,7 @@ class JointBoard {
     e.node = nmt_.node_id();
     e.code = code;
     e.error_register = reg;
-    e.vendor[0] = static_cast<std::uint8_t>(od_.get(od::kCommandSlot));
+    e.vendor[0] = params_.command_slot;
     ++counters_.emcy_sent;
     send(protocol::emcy_frame(e));
   }
@@ -353,7 +369,10 @@ class JointBoard {
   protocol::SdoServer sdo_;
   protocol::PowerStateMachine power_{};
   protocol::HeartbeatProducer heartbeat_{};
-  JointBoardDictionary od_{};
+  JointBoardDictionary od_;
+  JointBoardProcessData pdo_;
+  JointBoardParameters params_;
+  std::uint32_t params_revision_;
   JointBoardCounters counters_{};
   std::int32_t last_counts_ = 0;
   std::int32_t sample_counts_ = 0;

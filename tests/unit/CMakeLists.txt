@@ -41,6 +41,7 @@ set(antsm_unit_sources
   test_agent_packet.cpp
   test_joint_board.cpp
   test_joint_board_dictionary.cpp
+  test_joint_board_parameters.cpp
   test_teleop_environment_model.cpp
   test_teleop_force_estimator.cpp
   test_teleop_force_predictor.cpp
