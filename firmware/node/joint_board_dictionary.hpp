@@ -108,57 +108,53 @@ struct JointBoardDefaults {
   std::uint16_t brake_cap_permille = 300;
 };
 
-// The table: one row per object, handed to `row` in turn (so building the dictionary
-// needs no copy of the whole table). Ranges are the full range of the type unless given.
+// The table: one row per object (protocol::OdRows says what a row is), handed to `row` in
+// turn, so building the dictionary needs no copy of the whole table. A range not given is
+// the full range of the type.
 template <typename Row>
 constexpr void joint_board_objects(const JointBoardDefaults& v, Row&& row) {
-  using protocol::od_row;
   using enum protocol::OdAccess;
-  row(od_row("Device type", entry::kDeviceType, kConst, od::kDeviceTypeServoDrive));
-  row(od_row("Error register", entry::kErrorRegister, kReadOnly, 0));
-  row(od_row("Communication cycle period", entry::kCyclePeriod, kReadWrite, 100, 1'000'000,
-             v.cycle_us));
-  row(od_row("Producer heartbeat time", entry::kProducerHeartbeat, kReadWrite, v.heartbeat_ms));
-  row(od_row("Identity: highest sub-index", entry::kIdentityEntries, kConst, 4, 4, 4));
-  row(od_row("Vendor-ID", entry::kVendorId, kReadOnly, v.vendor_id));
-  row(od_row("Product code", entry::kProductCode, kReadOnly, v.product_code));
-  row(od_row("Revision number", entry::kRevisionNumber, kReadOnly, v.revision));
-  row(od_row("Serial number", entry::kSerialNumber, kReadOnly, v.serial));
-  row(od_row("RPDO1 COB-ID", entry::kRpdo1CobId, kReadWrite, 0x181, 0x7FF, v.rpdo_cob_id));
+  row("Device type", entry::kDeviceType, kConst, od::kDeviceTypeServoDrive);
+  row("Error register", entry::kErrorRegister, kReadOnly, 0);
+  row("Communication cycle period", entry::kCyclePeriod, kReadWrite, 100, 1'000'000, v.cycle_us);
+  row("Producer heartbeat time", entry::kProducerHeartbeat, kReadWrite, v.heartbeat_ms);
+  row("Identity: highest sub-index", entry::kIdentityEntries, kConst, 4, 4, 4);
+  row("Vendor-ID", entry::kVendorId, kReadOnly, v.vendor_id);
+  row("Product code", entry::kProductCode, kReadOnly, v.product_code);
+  row("Revision number", entry::kRevisionNumber, kReadOnly, v.revision);
+  row("Serial number", entry::kSerialNumber, kReadOnly, v.serial);
+  row("RPDO1 COB-ID", entry::kRpdo1CobId, kReadWrite, 0x181, 0x7FF, v.rpdo_cob_id);
   // 241-253 are reserved; the board treats every value below 254 as synchronous.
-  row(od_row("RPDO1 transmission type", entry::kRpdo1Transmission, kReadWrite,
-             v.rpdo_transmission));
-  row(od_row("Controlword", entry::kControlword, kReadWrite, 0));
-  row(od_row("Statusword", entry::kStatusword, kReadOnly, 0));
-  row(od_row("Modes of operation", entry::kModeOfOperation, kReadWrite, 10, 10, 10));
-  row(od_row("Modes of operation display", entry::kModeDisplay, kReadOnly, 10));
-  row(od_row("Position actual value", entry::kPositionActual, kReadOnly, 0));
-  row(od_row("Target torque", entry::kTargetTorque, kReadWrite, -v.max_torque_permille,
-             v.max_torque_permille, 0));
-  row(od_row("Max torque", entry::kMaxTorque, kReadWrite, 0, 3000, v.max_torque_permille));
-  row(od_row("Torque actual value", entry::kTorqueActual, kReadOnly, 0));
-  row(od_row("Motor rated torque", entry::kRatedTorque, kReadWrite, 1, 100'000,
-             v.rated_torque_mnm));
-  row(od_row("Software position limit: highest sub-index", entry::kSoftwareLimitEntries, kConst, 2,
-             2, 2));
-  row(od_row("Min position limit", entry::kPositionMin, kReadWrite, v.position_min));
-  row(od_row("Max position limit", entry::kPositionMax, kReadWrite, v.position_max));
-  row(od_row("Encoder increments", entry::kEncoderIncrements, kReadWrite, 1, 1 << 24,
-             v.encoder_counts));
-  row(od_row("Velocity actual (mrad/s)", entry::kVelocity16, kReadOnly, 0));
-  row(od_row("Velocity filter time constant (us)", entry::kVelocityFilter, kReadWrite,
-             v.velocity_filter_us));
-  row(od_row("Watchdog periods", entry::kWatchdogPeriods, kReadWrite, 1, 255, v.watchdog_periods));
-  row(od_row("Watchdog reaction", entry::kWatchdogReaction, kReadWrite, 0, 1, v.watchdog_reaction));
-  row(od_row("Brake damping (mN m s/rad)", entry::kBrakeDamping, kReadWrite, v.brake_damping));
-  row(od_row("Brake torque cap", entry::kBrakeTorqueCap, kReadWrite, 0, 1000,
-             v.brake_cap_permille));
-  row(od_row("Command slot", entry::kCommandSlot, kReadWrite, 0, 2, v.slot));
+  row("RPDO1 transmission type", entry::kRpdo1Transmission, kReadWrite, v.rpdo_transmission);
+  row("Controlword", entry::kControlword, kReadWrite, 0);
+  row("Statusword", entry::kStatusword, kReadOnly, 0);
+  row("Modes of operation", entry::kModeOfOperation, kReadWrite, 10, 10, 10);
+  row("Modes of operation display", entry::kModeDisplay, kReadOnly, 10);
+  row("Position actual value", entry::kPositionActual, kReadOnly, 0);
+  row("Target torque", entry::kTargetTorque, kReadWrite, -v.max_torque_permille,
+      v.max_torque_permille, 0);
+  row("Max torque", entry::kMaxTorque, kReadWrite, 0, 3000, v.max_torque_permille);
+  row("Torque actual value", entry::kTorqueActual, kReadOnly, 0);
+  row("Motor rated torque", entry::kRatedTorque, kReadWrite, 1, 100'000, v.rated_torque_mnm);
+  row("Software position limit: highest sub-index", entry::kSoftwareLimitEntries, kConst, 2, 2, 2);
+  row("Min position limit", entry::kPositionMin, kReadWrite, v.position_min);
+  row("Max position limit", entry::kPositionMax, kReadWrite, v.position_max);
+  row("Encoder increments", entry::kEncoderIncrements, kReadWrite, 1, 1 << 24, v.encoder_counts);
+  row("Velocity actual (mrad/s)", entry::kVelocity16, kReadOnly, 0);
+  row("Velocity filter time constant (us)", entry::kVelocityFilter, kReadWrite,
+      v.velocity_filter_us);
+  row("Watchdog periods", entry::kWatchdogPeriods, kReadWrite, 1, 255, v.watchdog_periods);
+  row("Watchdog reaction", entry::kWatchdogReaction, kReadWrite, 0, 1, v.watchdog_reaction);
+  row("Brake damping (mN m s/rad)", entry::kBrakeDamping, kReadWrite, v.brake_damping);
+  row("Brake torque cap", entry::kBrakeTorqueCap, kReadWrite, 0, 1000, v.brake_cap_permille);
+  row("Command slot", entry::kCommandSlot, kReadWrite, 0, 2, v.slot);
 }
 
 inline constexpr std::size_t kJointBoardRows = [] {
   std::size_t n = 0;
-  joint_board_objects(JointBoardDefaults{}, [&n](const protocol::OdRow& /*r*/) { ++n; });
+  joint_board_objects(
+      JointBoardDefaults{},
+      protocol::OdRows{[&n](const char* /*name*/, const protocol::OdEntry& /*e*/) { ++n; }});
   return n;
 }();
 static_assert(kJointBoardRows <= kJointBoardObjects);
@@ -168,14 +164,18 @@ constexpr std::array<protocol::OdRow, kJointBoardRows> joint_board_table(
     const JointBoardDefaults& v = {}) {
   std::array<protocol::OdRow, kJointBoardRows> rows{};
   std::size_t k = 0;
-  joint_board_objects(v, [&](const protocol::OdRow& r) { rows[k++] = r; });
+  joint_board_objects(v, protocol::OdRows{[&](const char* name, const protocol::OdEntry& e) {
+                        rows[k++] = {name, e};
+                      }});
   return rows;
 }
 static_assert(protocol::od_table_valid(joint_board_table()));
 
 inline bool build_joint_board_dictionary(JointBoardDictionary& d, const JointBoardDefaults& v) {
   bool ok = true;
-  joint_board_objects(v, [&](const protocol::OdRow& r) { ok = d.add(r.entry) && ok; });
+  joint_board_objects(v, protocol::OdRows{[&](const char* /*name*/, const protocol::OdEntry& e) {
+                        ok = d.add(e) && ok;
+                      }});
   return ok && d.ok();
 }
 

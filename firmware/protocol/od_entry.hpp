@@ -3,10 +3,10 @@
 // wire; and the two typed descriptions built on it:
 //  - OdKey<T>: an entry's index and sub-index with the C++ type of its value, so a node reads
 //    a T (ObjectDictionary::get(key)) instead of casting an int64_t at each use;
-//  - OdRow: one line of a device's table of objects (name, key, access, limits, default).
-//    A device lists its rows once; the same rows build its dictionary and are what a
-//    generator reads for the EDS (CiA 306) and the README table. od_row() takes the type
-//    from the key, so a row and the key a node reads it with cannot disagree.
+//  - OdRows / OdRow: a device's one table of objects (name, key, access, limits, default),
+//    which builds its dictionary and is what a generator reads for the EDS (CiA 306) and
+//    the README table. A row takes its type from its key, so a row and the key a node
+//    reads it with cannot disagree.
 #pragma once
 
 #include <array>
@@ -113,6 +113,7 @@ constexpr std::int64_t od_type_max(OdType t) {
                       : (std::int64_t{1} << (8U * od_size(t))) - 1;
 }
 
+// An entry's index and sub-index with the C++ type of its value.
 template <OdValue T>
 struct OdKey {
   constexpr explicit OdKey(std::uint16_t i, std::uint8_t s = 0) : index(i), sub(s) {}
@@ -120,25 +121,35 @@ struct OdKey {
   std::uint8_t sub;
 };
 
+// A device lists its objects once, as calls of a row function:
+//   row(name, key, access, min, max, default)   or   row(name, key, access, default)
+// (the second with the full range of the key's type; `min` and `max` are wider than the
+// type so a range may come from set-up values). OdRows turns each call into an OdEntry,
+// its type taken from the key, and hands it to f(name, entry): building a dictionary is one
+// such f, collecting OdRows for a generator another. The builder never reads a name, so
+// an optimised image need not carry them.
+template <typename F>
+struct OdRows {
+  F f;
+  template <OdValue T>
+  constexpr void operator()(const char* name, OdKey<T> key, OdAccess access, std::int64_t min,
+                            std::int64_t max, std::type_identity_t<T> value) {
+    f(name, OdEntry{key.index, key.sub, od_type_of<T>(), access, min, max, value});
+  }
+  template <OdValue T>
+  constexpr void operator()(const char* name, OdKey<T> key, OdAccess access,
+                            std::type_identity_t<T> value) {
+    (*this)(name, key, access, std::numeric_limits<T>::min(), std::numeric_limits<T>::max(), value);
+  }
+};
+template <typename F>
+OdRows(F) -> OdRows<F>;
+
+// One row as data: what an EDS or README generator reads.
 struct OdRow {
   const char* name = "";  // the EDS ParameterName
   OdEntry entry;
 };
-
-// A row with its range; `min` and `max` are wider than T so a range may come from set-up
-// values (the target torque's follows the configured maximum).
-template <OdValue T>
-constexpr OdRow od_row(const char* name, OdKey<T> key, OdAccess access, std::int64_t min,
-                       std::int64_t max, std::type_identity_t<T> value) {
-  return {name, {key.index, key.sub, od_type_of<T>(), access, min, max, value}};
-}
-// A row whose range is everything its type holds.
-template <OdValue T>
-constexpr OdRow od_row(const char* name, OdKey<T> key, OdAccess access,
-                       std::type_identity_t<T> value) {
-  return od_row(name, key, access, std::numeric_limits<T>::min(), std::numeric_limits<T>::max(),
-                value);
-}
 
 // A table a dictionary can be built from and an EDS written of: unique keys, ranges within
 // their types and not empty, defaults within their ranges.

@@ -124,19 +124,34 @@ TEST(ObjectDictionary, RevisionMovesOnConfigurationWritesOnly) {
   EXPECT_EQ(od.get(kHeartbeat), 400);
 }
 
-TEST(OdRow, TakesItsTypeFromTheKeyAndTablesAreChecked) {
-  constexpr OdRow full = od_row("Producer heartbeat time", kHeartbeat, OdAccess::kReadWrite, 100);
-  static_assert(full.entry.type == OdType::kU16 && full.entry.min == 0 &&
-                full.entry.max == 0xFFFF && full.entry.value == 100);
-  constexpr OdRow target = od_row("Target torque", kTarget, OdAccess::kReadWrite, -800, 800, 0);
-  static_assert(target.entry.type == OdType::kI16 && target.entry.min == -800);
-  static_assert(od_table_valid(std::array{full, target}));
-  static_assert(!od_table_valid(std::array{full, full}));  // one key twice
-  constexpr OdRow too_wide = od_row("Target torque", kTarget, OdAccess::kReadWrite, 0, 40000, 0);
-  static_assert(!od_table_valid(std::array{too_wide}));  // beyond INT16
-  constexpr OdRow outside = od_row("Heartbeat", kHeartbeat, OdAccess::kReadWrite, 10, 20, 5);
+// A two-row table, collected as OdRows the way a generator would.
+template <typename Row>
+constexpr void two_rows(std::int64_t target_max, std::uint16_t heartbeat, Row&& row) {
+  row("Producer heartbeat time", kHeartbeat, OdAccess::kReadWrite, heartbeat);
+  row("Target torque", kTarget, OdAccess::kReadWrite, -target_max, target_max, 0);
+}
+constexpr std::array<OdRow, 2> collect(std::int64_t target_max, std::uint16_t heartbeat) {
+  std::array<OdRow, 2> rows{};
+  std::size_t k = 0;
+  two_rows(target_max, heartbeat, OdRows{[&](const char* name, const OdEntry& e) {
+             rows[k++] = {name, e};
+           }});
+  return rows;
+}
+
+TEST(OdRows, TakeTheTypeFromTheKeyAndTablesAreChecked) {
+  constexpr auto rows = collect(800, 100);
+  static_assert(rows[0].entry.type == OdType::kU16 && rows[0].entry.min == 0 &&
+                rows[0].entry.max == 0xFFFF && rows[0].entry.value == 100);  // full range
+  static_assert(rows[1].entry.type == OdType::kI16 && rows[1].entry.min == -800 &&
+                rows[1].entry.max == 800 && rows[1].entry.access == OdAccess::kReadWrite);
+  static_assert(od_table_valid(rows));
+  static_assert(!od_table_valid(std::array{rows[0], rows[0]}));  // one key twice
+  static_assert(!od_table_valid(collect(40000, 100)));           // beyond INT16
+  constexpr OdRow outside{"Heartbeat", {0x1017, 0, OdType::kU16, OdAccess::kReadWrite, 10, 20, 5}};
   static_assert(!od_table_valid(std::array{outside}));  // default outside its range
   static_assert(od_type_min(OdType::kI8) == -128 && od_type_max(OdType::kU32) == 0xFFFFFFFF);
+  EXPECT_STREQ(rows[1].name, "Target torque");
 }
 
 }  // namespace
