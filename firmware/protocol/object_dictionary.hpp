@@ -124,13 +124,13 @@ class ObjectDictionary {
   }
   template <OdValue T>
   T get(OdSlot<T> s) const {
-    return s.pos_ < count_ ? narrow<T>(entries_[s.pos_].value) : T{};
+    return in_bounds(s) ? narrow<T>(entries_[s.pos_].value) : T{};
   }
   // The node's own process data (statusword, actual values, the target it was sent): range
   // checked like set(), but no change of configuration, so revision() stays.
   template <OdValue T>
   bool publish(OdSlot<T> s, std::type_identity_t<T> v) {
-    if (s.pos_ >= count_ || in_range(entries_[s.pos_], v) != OdResult::kOk) {
+    if (!in_bounds(s) || in_range(entries_[s.pos_], v) != OdResult::kOk) {
       return false;
     }
     entries_[s.pos_].value = v;
@@ -177,6 +177,12 @@ class ObjectDictionary {
   const OdEntry& at(std::size_t k) const { return entries_[k]; }
 
  private:
+  // count_ <= Capacity always; the second test lets the compiler see the array's bound for
+  // an invalid slot too.
+  template <OdValue T>
+  bool in_bounds(OdSlot<T> s) const {
+    return s.pos_ < count_ && s.pos_ < Capacity;
+  }
   static OdResult in_range(const OdEntry& e, std::int64_t v) {
     if (v > e.max) {
       return OdResult::kValueTooHigh;
