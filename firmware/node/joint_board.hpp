@@ -69,7 +69,7 @@ class JointBoard {
         io_(io),
         nmt_(node_id),
         sdo_(node_id),
-        od_(sealed_dictionary(d)),
+        od_(sealed_dictionary(node_id, d)),
         pdo_(find_joint_board_process_data(od_)),
         params_(read_joint_board_parameters(od_)),
         params_revision_(od_.revision()),
@@ -185,10 +185,13 @@ class JointBoard {
   float velocity_rad_s() const { return velocity_; }
 
  private:
-  // Sealed, so the slots found in it stay where they point. A failed build shows in ok().
-  static JointBoardDictionary sealed_dictionary(const JointBoardDefaults& d) {
+  // Sealed, so the slots found in it stay where they point. A failed build shows in ok(); a
+  // bad node-ID fails the self-test first and leaves the dictionary empty (every read 0).
+  static JointBoardDictionary sealed_dictionary(std::uint8_t node_id, const JointBoardDefaults& d) {
     JointBoardDictionary od;
-    build_joint_board_dictionary(od, d);
+    if (protocol::valid_node_id(node_id)) {
+      build_joint_board_dictionary(od, d);
+    }
     od.seal();
     return od;
   }

@@ -318,5 +318,19 @@ TEST_F(JointBoardParametersTest, ProcessDataLeavesTheRevisionAlone) {
   EXPECT_EQ(board.dictionary().get(od::kPositionActual), joint.counts);
 }
 
+// A bad node-ID fails the self-test before the dictionary is built: it stays empty, so
+// every parameter reads 0 (no heartbeat) and the drive never leaves not-ready-to-switch-on.
+TEST(JointBoardSelfTest, BadNodeIdLeavesTheDictionaryEmpty) {
+  FakeBus bus;
+  FakeJoint joint;
+  JointBoard<FakeBus, FakeJoint> board{bus, joint, 0};
+  board.boot(0);
+  EXPECT_EQ(board.dictionary().size(), 0U);
+  EXPECT_EQ(board.power_state(), protocol::PowerState::kNotReadyToSwitchOn);
+  bus.take();
+  board.on_tick(500 * kMs);
+  EXPECT_TRUE(bus.take().empty());
+}
+
 }  // namespace
 }  // namespace antsm::node
