@@ -1,4 +1,4 @@
-// What an object-dictionary entry is (CiA 301 §7.4.3, §7.4.7): index, sub-index, data type
+// What an object-dictionary entry is (CiA 301 §7.4): index, sub-index, data type
 // (1, 2 or 4 bytes, signed or unsigned), access, allowed range and value; its bytes on the
 // wire; and the two typed descriptions built on it:
 //  - OdKey<T>: an entry's index and sub-index with the C++ type of its value, so a node reads

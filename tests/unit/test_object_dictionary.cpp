@@ -31,6 +31,7 @@ TEST(OdResult, EachResultHasItsCiA301AbortCode) {
   EXPECT_EQ(sdo_abort_code(OdResult::kValueTooHigh), 0x06090031U);
   EXPECT_EQ(sdo_abort_code(OdResult::kValueTooLow), 0x06090032U);
   EXPECT_EQ(sdo_abort_code(OdResult::kDeviceState), 0x08000022U);
+  EXPECT_EQ(sdo_abort_code(OdResult::kTypeMismatch), 0x06070010U);
 }
 
 TEST(ObjectDictionary, ClientReadsAnswerBytesOrWhyNot) {
