@@ -4,7 +4,7 @@
 #include "firmware/control/smms/master_ntsm.hpp"
 
 #include "firmware/model/model_uncertainty.hpp"
-#include "tests/unit/smms_omni_plant.hpp"
+#include "tests/support/omni_plant.hpp"
 
 #include <gtest/gtest.h>
 

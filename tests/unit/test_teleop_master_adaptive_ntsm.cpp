@@ -10,6 +10,8 @@
 #include "firmware/model/model_uncertainty.hpp"
 #include "firmware/model/phantom_omni.hpp"
 
+#include "tests/support/omni_plant.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,38 +25,7 @@ using model::PhantomOmni;
 using Nominal = model::ScaledArm<PhantomOmni>;
 constexpr TimeNs kPeriod = 1'000'000;  // 1 kHz
 
-// The true Omni (Table 3.3) with the friction of §6.3 in the thesis's task-space form, and an
-// external task-space force f on the end effector: M qdd + C qd + G + tau_f = tau + J^T f.
-struct OmniPlant {
-  PhantomOmni arm{};
-  bool friction = false;
-  Vec3 q = Vec3::Zero();
-  Vec3 qd = Vec3::Zero();
-
-  void advance(const Vec3& tau, const Vec3& f, double dt) {
-    using State = Vec<double, 6>;
-    State x;
-    x << q, qd;
-    const auto rhs = [&](double /*t*/, const State& s) {
-      const Vec3 qs = s.head<3>();
-      const Vec3 qds = s.tail<3>();
-      const Mat3 jp = arm.geometric_jacobian(qs).topRows<3>();
-      Vec3 net = tau + jp.transpose() * f;
-      if (friction) {
-        net -= model::thesis_friction_torque<3>(model::kThesisFriction, jp, qds);
-      }
-      State d;
-      d << qds, model::forward_dynamics(arm, qs, qds, net);
-      return d;
-    };
-    for (int k = 0; k < 2; ++k) {
-      x = math::rk4_step(rhs, 0.0, x, dt / 2);
-    }
-    q = x.head<3>();
-    qd = x.tail<3>();
-  }
-  Vec3 position() const { return arm.forward_kinematics(q).p; }
-};
+using test::OmniPlant;
 
 // ΔM = M/2 (§6.3): the controller knows half of the true dynamics.
 Nominal half_model() {
@@ -226,7 +197,7 @@ TEST(TeleopMasterAntsm, TracksTheImpedanceReferenceUnderHalfModelUncertainty) {
       late_error = std::max(late_error, out.e_p.cwiseAbs().maxCoeff());
     }
     travel = std::max(travel, (in.reference.x - ref->anchor()).norm());
-    plant.advance(out.tau, f_h, to_seconds(kPeriod));
+    plant.advance_force(out.tau, f_h, to_seconds(kPeriod));
   }
   EXPECT_GT(travel, 0.05);  // the reference really moved: 50 mm and more
   EXPECT_LT(late_error, 3.8e-3);
@@ -258,7 +229,7 @@ TEST(TeleopMasterAntsm, ExactModelStaysOnTheReference) {
     in.reference = ref->step(now, f_h, Vec3::Zero()).reference;
     const MasterOutput<3> out = law.step(in);
     worst = std::max(worst, out.e_p.cwiseAbs().maxCoeff());
-    plant.advance(out.tau, f_h, to_seconds(kPeriod));
+    plant.advance_force(out.tau, f_h, to_seconds(kPeriod));
   }
   EXPECT_LT(worst, 1e-5);
 }
@@ -276,7 +247,7 @@ Vec3 published_at_rest(MasterAdaptiveNtsm<Nominal>& law, const Vec3& q0) {
     in.q = plant.q;
     in.qd = plant.qd;
     out = law.step(in);
-    plant.advance(out.tau, Vec3::Zero(), to_seconds(kPeriod));
+    plant.advance_force(out.tau, Vec3::Zero(), to_seconds(kPeriod));
   }
   EXPECT_LT((plant.position() - in.reference.x).norm(), 5e-3);  // held near the reference
   return out.published.acceleration();

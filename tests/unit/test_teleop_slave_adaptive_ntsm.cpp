@@ -10,6 +10,8 @@
 #include "firmware/model/model_uncertainty.hpp"
 #include "firmware/model/phantom_omni.hpp"
 
+#include "tests/support/omni_plant.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -27,37 +29,7 @@ using Nominal = model::ScaledArm<PhantomOmni>;
 constexpr TimeNs kPeriod = 1'000'000;          // 1 kHz
 constexpr TimeNs kNominalDelay = 300'000'000;  // T_bar = 0.3 s (§6.3)
 
-// True Omni (Table 3.3) with the §6.3 friction; f is the task-space force on the end effector.
-struct OmniPlant {
-  PhantomOmni arm{};
-  bool friction = true;
-  Vec3 q = Vec3::Zero();
-  Vec3 qd = Vec3::Zero();
-
-  void advance(const Vec3& tau, const Vec3& f, double dt) {
-    using State = Vec<double, 6>;
-    State x;
-    x << q, qd;
-    const auto rhs = [&](double /*t*/, const State& s) {
-      const Vec3 qs = s.head<3>();
-      const Vec3 qds = s.tail<3>();
-      const Mat3 jp = arm.geometric_jacobian(qs).topRows<3>();
-      Vec3 net = tau + jp.transpose() * f;
-      if (friction) {
-        net -= model::thesis_friction_torque<3>(model::kThesisFriction, jp, qds);
-      }
-      State d;
-      d << qds, model::forward_dynamics(arm, qs, qds, net);
-      return d;
-    };
-    for (int k = 0; k < 2; ++k) {
-      x = math::rk4_step(rhs, 0.0, x, dt / 2);
-    }
-    q = x.head<3>();
-    qd = x.tail<3>();
-  }
-  Vec3 position() const { return arm.forward_kinematics(q).p; }
-};
+using test::OmniPlant;
 
 Nominal half_model() {
   return Nominal(PhantomOmni(), {0.5, 0.5, 0.5});
@@ -257,7 +229,7 @@ LoopResult run_slave(Law& law, const Trajectory& master, const Vec3& q0, double 
     if (t > seconds - window) {
       r.late_error = std::max(r.late_error, (plant.position() - master.x(t)).cwiseAbs().maxCoeff());
     }
-    plant.advance(out.tau, -f_e, to_seconds(kPeriod));
+    plant.advance_force(out.tau, -f_e, to_seconds(kPeriod));
   }
   return r;
 }

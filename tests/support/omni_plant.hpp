@@ -1,19 +1,25 @@
-// Test fixture for the chapter-7 law tests: the true Phantom Omni (Table 3.3) driven by joint
-// torques and an external end-effector wrench h (N, N m) acting through the geometric Jacobian,
-// M qdd + C qd + G = tau + J^T h, and the full-pose motion of a joint trajectory.
+// The true Phantom Omni (Table 3.3) for the law tests of chapters 6 and 7, independent of the
+// laws' models: joint torques and an end-effector wrench h = [f; t] (N, N m) acting through
+// the geometric Jacobian, with the task-space friction (3.27) of §6.3 when asked,
+//   M qdd + C qd + G + tau_f = tau + J^T h,
+// two RK4 steps per call; and the full-pose motion of a joint trajectory.
 #pragma once
 
 #include "firmware/control/smms/task_motion.hpp"
 #include "firmware/math/rk4.hpp"
+#include "firmware/model/friction.hpp"
 #include "firmware/model/joint_dynamics.hpp"
 #include "firmware/model/phantom_omni.hpp"
 
 #include <cmath>
 
-namespace antsm::control::smms::test {
+namespace antsm::test {
+
+using control::smms::TaskMotion;
 
 struct OmniPlant {
   model::PhantomOmni arm{};
+  bool friction = false;  // the thesis's task-space friction of §6.3
   Vec3 q = Vec3::Zero();
   Vec3 qd = Vec3::Zero();
 
@@ -24,7 +30,11 @@ struct OmniPlant {
     const auto rhs = [&](double /*t*/, const State& s) {
       const Vec3 qs = s.head<3>();
       const Vec3 qds = s.tail<3>();
-      const Vec3 net = tau + arm.geometric_jacobian(qs).transpose() * h;
+      const Mat<double, 6, 3> j = arm.geometric_jacobian(qs);
+      Vec3 net = tau + j.transpose() * h;
+      if (friction) {
+        net -= model::thesis_friction_torque<3>(model::kThesisFriction, j.topRows<3>(), qds);
+      }
       State d;
       d << qds, model::forward_dynamics(arm, qs, qds, net);
       return d;
@@ -35,6 +45,13 @@ struct OmniPlant {
     q = x.head<3>();
     qd = x.tail<3>();
   }
+  // A force alone on the end effector (N).
+  void advance_force(const Vec3& tau, const Vec3& f, double dt) {
+    Vec6 h;
+    h << f, Vec3::Zero();
+    advance(tau, h, dt);
+  }
+  Vec3 position() const { return arm.forward_kinematics(q).p; }
 };
 
 // The motion of the Omni's end effector along q(t): pose, twist J qd, rate J qdd + J_dot qd.
@@ -68,4 +85,4 @@ struct JointTrajectory {
   }
 };
 
-}  // namespace antsm::control::smms::test
+}  // namespace antsm::test
