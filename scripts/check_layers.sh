@@ -2,7 +2,7 @@
 # Checks the layering rules of DESIGN.md that the compiler cannot:
 #  - firmware/ includes only firmware/, hal/ interfaces, Eigen and non-allocating std headers;
 #  - firmware/ never includes a HAL backend, sil/, an OS header or an allocating std header;
-#  - no source file in firmware/, hal/ or sil/ is longer than 600 lines.
+#  - no source file in firmware/, hal/ or sil/ is longer than 400 lines (DESIGN.md: files stay small).
 set -euo pipefail
 root="${1:-$(git rev-parse --show-toplevel)}"
 cd "$root"
@@ -24,7 +24,7 @@ if [[ -n "$hits" ]]; then
 fi
 while IFS= read -r f; do
   n=$(wc -l <"$f")
-  if ((n > 600)); then echo "$f has $n lines (split it by concept; limit 600)"; fail=1; fi
+  if ((n > 400)); then echo "$f has $n lines (split it by concept; limit 400)"; fail=1; fi
 done < <(find firmware hal sil -name '*.hpp' -o -name '*.cpp' -o -name '*.h')
 if ((fail == 0)); then echo "layering: ok"; fi
 exit "$fail"

@@ -4,7 +4,8 @@
 // the counter sim_s_per_s is the real-time factor (wiring 0: through the CAN nodes, 1: direct
 // calls of the law). BM_LoopbackArmBus: one arm's CAN period (SYNC, three feedback PDOs, the
 // command PDO through the loopback bus and the nodes) without the plant, as frames per
-// second. Command: `make bench`.
+// second. BM_SilThesisCase: a chapter-6 and a chapter-7 case end to end, through the nodes and
+// direct. Command: `make bench`.
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/node_bus.hpp"
 #include "sil/sim/simulation.hpp"
@@ -14,6 +15,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -87,6 +90,43 @@ BENCHMARK(BM_SilOmniGroup)
     ->Args({4, 2000, 2, 0})
     ->Args({4, 5000, 2, 0})
     ->Args({4, 20000, 2, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+// The bundled chapter-6 and chapter-7 scenarios, one case each, 10 s of it (window from 5 s):
+// scenario 0 ch6-bilateral "antsm, time-varying reference" (master and slave), 1 ch7-smms
+// "Case 1" (master, leader, follower); wiring 0 through the CAN nodes, 1 direct.
+void BM_SilThesisCase(benchmark::State& state) {
+  const bool teleop = state.range(0) == 0;
+  const std::string file = std::string(ANTSM_SOURCE_DIR) + "/sil/scenarios/" +
+                           (teleop ? "ch6-bilateral.toml" : "ch7-smms.toml");
+  const char* const case_name =
+      teleop ? "antsm, time-varying reference" : "Case 1: zeta = lambda = 0.5";
+  std::vector<std::string> sets{"scenario.duration_s=10", "output.metrics_from_s=5",
+                                state.range(1) == 0 ? "scenario.wiring=\"nodes\""
+                                                    : "scenario.wiring=\"direct\""};
+  for (const auto& c : antsm::sil::load_scenario(file).cases) {
+    if (c.name == case_name) {
+      sets.insert(sets.begin(), c.sets.begin(), c.sets.end());
+    }
+  }
+  const antsm::sil::Scenario sc = antsm::sil::load_scenario(file, sets);
+  double simulated = 0.0;
+  for (auto _ : state) {
+    antsm::sil::Simulation sim(sc);
+    sim.run();
+    simulated += sc.duration_s;
+    benchmark::DoNotOptimize(sim.result().agents.front().error.mean);
+  }
+  state.counters["sim_s_per_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SilThesisCase)
+    ->ArgNames({"scenario", "wiring"})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();

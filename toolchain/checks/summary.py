@@ -51,7 +51,7 @@ def main():
         w = (wcet or {}).get("steps", {}).get(n, {})
         h = (host or {}).get("steps", {}).get(n, {})
         share = f"{w['share_percent']:.2f} %" if "share_percent" in w else "-"
-        budget = f"{w['budget_percent']:.0f} %" if w.get("budget_percent") is not None else "-"
+        budget = f"{w['budget_percent']:.1f} %" if w.get("budget_percent") is not None else "-"
         print(f"  {n:<14} {h.get('host_ns', '-'):>8} {h.get('instructions', '-'):>10} "
               f"{w.get('worst', '-'):>9} {share:>14} {budget:>7} {stacks.get(n, '-'):>8}")
     periods = [json.loads(p.read_text()) for p in sorted(d.glob("period.*.json"))]
@@ -61,7 +61,7 @@ def main():
         print(f"  {'image':<30} {'worst instr':>11} {'mean instr':>10} {'1 kHz @480MHz':>14} {'budget':>7}")
         for p in periods:
             print(f"  {p['image']:<30} {p['worst']:>11} {p['mean']:>10} {p['share_percent']:>12.2f} % "
-                  f"{p['budget_percent']:>5.0f} %")
+                  f"{p['budget_percent']:>5.1f} %")
     print("Images (flash, RAM incl. reserved stack, worst-case stack)")
     print(f"  {'image':<30} {'flash B':>8} {'budget':>8} {'RAM B':>8} {'budget':>8} {'stack B':>8} {'reserved':>8}")
     for s in sorted(d.glob("size.*.json")):
