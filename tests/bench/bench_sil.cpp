@@ -103,9 +103,9 @@ void BM_SilThesisCase(benchmark::State& state) {
                            (teleop ? "ch6-bilateral.toml" : "ch7-smms.toml");
   const char* const case_name =
       teleop ? "antsm, time-varying reference" : "Case 1: zeta = lambda = 0.5";
-  std::vector<std::string> sets{"scenario.duration_s=10", "output.metrics_from_s=5",
-                                state.range(1) == 0 ? "scenario.wiring=\"nodes\""
-                                                    : "scenario.wiring=\"direct\""};
+  std::vector<std::string> sets{
+      "scenario.duration_s=10", "output.metrics_from_s=5",
+      state.range(1) == 0 ? "scenario.wiring=\"nodes\"" : "scenario.wiring=\"direct\""};
   for (const auto& c : antsm::sil::load_scenario(file).cases) {
     if (c.name == case_name) {
       sets.insert(sets.begin(), c.sets.begin(), c.sets.end());

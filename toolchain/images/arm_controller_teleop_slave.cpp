@@ -36,8 +36,8 @@ ct::ForceEstimator<3> estimator() {
 
 struct TeleopSlaveTest {
   static constexpr const char* kName = "teleoperation slave, adaptive NTSM (6.13)-(6.19)";
-  Role role_{model::PhantomOmni(), estimator(), false, 1, std::in_place, model::PhantomOmni(),
-             law_config()};
+  Role role_{model::PhantomOmni(), estimator(),          false,       1,
+             std::in_place,        model::PhantomOmni(), law_config()};
   image::Arrival<Role::Inbox> arrival_{role_.inbox()};
   protocol::AgentOutbox master_{1};
   protocol::AgentOutbox self_{2};

@@ -137,12 +137,14 @@ std::string KindOf<ConsensusSpec>::describe(const Scenario& sc) const {
 }
 
 template <>
-std::unique_ptr<Run> KindOf<ConsensusSpec>::build(const Scenario& sc, const BusTapFactory& taps) const {
+std::unique_ptr<Run> KindOf<ConsensusSpec>::build(const Scenario& sc,
+                                                  const BusTapFactory& taps) const {
   return std::make_unique<ConsensusRun>(sc, taps);
 }
 
 template <>
-void KindOf<ConsensusSpec>::add_values(const RunResult& /*r*/, std::map<std::string, double>& /*v*/) const {
+void KindOf<ConsensusSpec>::add_values(const RunResult& /*r*/,
+                                       std::map<std::string, double>& /*v*/) const {
   // Every figure of a consensus run is an agent's or a link's (the common keys).
 }
 
@@ -159,7 +161,8 @@ SummarySection KindOf<ConsensusSpec>::summary_section(const RunResult& r) const 
 }
 
 template <>
-std::string KindOf<ConsensusSpec>::report(const Scenario& sc, const RunResult& r, bool with_plots) const {
+std::string KindOf<ConsensusSpec>::report(const Scenario& sc, const RunResult& r,
+                                          bool with_plots) const {
   const GraphReport& g = result_of<ConsensusResult>(r).graph;
   std::ostringstream m;
   write_page_head(m, sc, r, "");
@@ -189,7 +192,7 @@ std::string KindOf<ConsensusSpec>::report(const Scenario& sc, const RunResult& r
 
 template <>
 void KindOf<ConsensusSpec>::plots(const Scenario& sc, const Columns& cols,
-                          const std::filesystem::path& dir) const {
+                                  const std::filesystem::path& dir) const {
   std::vector<PlotPanel> tracking;
   for (const char* axis : {"x", "y", "z"}) {
     const auto c = with_suffix(cols, std::string("_") + axis);  // L_<axis> (leader) first

@@ -51,7 +51,6 @@ std::unique_ptr<ConsensusAgentBase> make_agent(const Scenario& sc, const ArmSpec
 
 }  // namespace
 
-
 ConsensusRun::ConsensusRun(const Scenario& sc, const BusTapFactory& taps)
     : sc_(sc),
       controller_(spec_of<ConsensusSpec>(sc).controller),
@@ -201,11 +200,11 @@ void ConsensusRun::accumulate(double t, bool sample) {
 
 void ConsensusRun::finish(const CsvTable& timeseries, RunResult& result) {
   for (const auto& l : links_) {
-    result.links.push_back(link_result(
-        l->from < 0 ? "leader" : sc_.arms[static_cast<std::size_t>(l->from)].name,
-        sc_.arms[static_cast<std::size_t>(l->to)].name,
-        l->from < 0 ? graph_.b(l->to) : graph_.a(l->to, l->from), l->channel.stats(),
-        agents_[static_cast<std::size_t>(l->to)]->inbox(l->inbox), l->max_age_s));
+    result.links.push_back(
+        link_result(l->from < 0 ? "leader" : sc_.arms[static_cast<std::size_t>(l->from)].name,
+                    sc_.arms[static_cast<std::size_t>(l->to)].name,
+                    l->from < 0 ? graph_.b(l->to) : graph_.a(l->to, l->from), l->channel.stats(),
+                    agents_[static_cast<std::size_t>(l->to)]->inbox(l->inbox), l->max_age_s));
   }
   std::vector<double> pooled;
   for (const auto& e : window_.errors) {

@@ -175,7 +175,8 @@ SummarySection KindOf<SmmsSpec>::summary_section(const RunResult& r) const {
 }
 
 template <>
-std::string KindOf<SmmsSpec>::report(const Scenario& sc, const RunResult& r, bool with_plots) const {
+std::string KindOf<SmmsSpec>::report(const Scenario& sc, const RunResult& r,
+                                     bool with_plots) const {
   std::ostringstream m;
   write_page_head(m, sc, r, "single master, two cooperating slaves");
   write_smms_sections(m, sc, r);
@@ -195,7 +196,7 @@ std::string KindOf<SmmsSpec>::report(const Scenario& sc, const RunResult& r, boo
 
 template <>
 void KindOf<SmmsSpec>::plots(const Scenario& sc, const std::vector<std::string>& /*columns*/,
-                     const std::filesystem::path& dir) const {
+                             const std::filesystem::path& dir) const {
   const std::string csv = (dir / "timeseries.csv").string();
   for (const auto& p : plot_specs(sc.name)) {
     plot_timeseries(csv, dir / p.file, p.title, p.panels);

@@ -126,7 +126,8 @@ std::string KindOf<TeleopSpec>::describe(const Scenario& sc) const {
 }
 
 template <>
-std::unique_ptr<Run> KindOf<TeleopSpec>::build(const Scenario& sc, const BusTapFactory& taps) const {
+std::unique_ptr<Run> KindOf<TeleopSpec>::build(const Scenario& sc,
+                                               const BusTapFactory& taps) const {
   return std::make_unique<TeleopRun>(sc, taps);
 }
 
@@ -176,7 +177,8 @@ SummarySection KindOf<TeleopSpec>::summary_section(const RunResult& r) const {
 }
 
 template <>
-std::string KindOf<TeleopSpec>::report(const Scenario& sc, const RunResult& r, bool with_plots) const {
+std::string KindOf<TeleopSpec>::report(const Scenario& sc, const RunResult& r,
+                                       bool with_plots) const {
   const TeleopResult& t = result_of<TeleopResult>(r);
   std::ostringstream m;
   write_page_head(m, sc, r, t.scheme);
@@ -197,7 +199,7 @@ std::string KindOf<TeleopSpec>::report(const Scenario& sc, const RunResult& r, b
 
 template <>
 void KindOf<TeleopSpec>::plots(const Scenario& sc, const std::vector<std::string>& /*columns*/,
-                       const std::filesystem::path& dir) const {
+                               const std::filesystem::path& dir) const {
   const std::string& m = spec_of<TeleopSpec>(sc).master;
   const std::string& s = spec_of<TeleopSpec>(sc).slave;
   const std::string csv = (dir / "timeseries.csv").string();

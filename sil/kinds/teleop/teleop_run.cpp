@@ -42,7 +42,6 @@ Vec3 human_force(const std::vector<Expression>& h, double t) {
 
 }  // namespace
 
-
 TeleopRun::TeleopRun(const Scenario& sc, const BusTapFactory& taps)
     : sc_(sc),
       spec_(spec_of<TeleopSpec>(sc)),
@@ -275,10 +274,10 @@ void TeleopRun::finish(const CsvTable& table, RunResult& result) {
       }
     }
   }
-  result.links = {link_result(spec_.master, spec_.slave, 1.0, to_slave_.stats(), slave_.inbox(),
-                               w.max_age_t1),
-                   link_result(spec_.slave, spec_.master, 1.0, to_master_.stats(), master_.inbox(),
-                               w.max_age_t2)};
+  result.links = {
+      link_result(spec_.master, spec_.slave, 1.0, to_slave_.stats(), slave_.inbox(), w.max_age_t1),
+      link_result(spec_.slave, spec_.master, 1.0, to_master_.stats(), master_.inbox(),
+                  w.max_age_t2)};
   result.pooled_error = s.error;
   result.detail = tr;
 }
