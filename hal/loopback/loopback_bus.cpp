@@ -89,7 +89,7 @@ std::uint32_t frame_bits(const Frame& f) {
   return w.n + stuffed + 10U + 3U;  // CRC delimiter, ACK slot + delimiter, EOF 7; IFS 3
 }
 
-Port::Port(Bus& bus, const BusParams& p) : bus_(bus), params_(p) {
+Port::Port(const BusParams& p) : params_(p) {
   tx_.reserve(p.tx_mailboxes);
   rx_.resize(p.rx_fifo);
   filters_.reserve(p.max_filters);
@@ -166,7 +166,7 @@ Bus::Bus(const BusParams& p) : params_(p) {}
 Bus::~Bus() = default;
 
 Port& Bus::attach() {
-  ports_.push_back(std::make_unique<Port>(*this, params_));
+  ports_.push_back(std::make_unique<Port>(params_));
   return *ports_.back();
 }
 

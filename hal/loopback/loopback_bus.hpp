@@ -40,11 +40,9 @@ struct BusStats {
 // interframe space.
 std::uint32_t frame_bits(const Frame& f);
 
-class Bus;
-
 class Port final : public CanPort {
  public:
-  Port(Bus& bus, const BusParams& p);
+  explicit Port(const BusParams& p);
   SendResult send(const Frame& f) override;
   bool receive(Frame& out) override;
   BusStatus status() const override { return status_; }
@@ -60,7 +58,6 @@ class Port final : public CanPort {
   void deliver(const Frame& f);
 
  private:
-  Bus& bus_;
   BusParams params_;
   std::vector<Frame> tx_;  // capacity tx_mailboxes
   std::vector<Frame> rx_;  // ring buffer, capacity rx_fifo

@@ -333,16 +333,23 @@ const char* kind_name(const Scenario& sc);
 
 // The scenario's kind-specific part; throws std::logic_error if it is of another kind.
 template <typename Spec>
-const Spec& spec_of(const Scenario& sc) {
-  if (const Spec* s = std::get_if<Spec>(&sc.run)) {
-    return *s;
-  }
+[[noreturn]] void wrong_kind(const Scenario& sc) {
   throw std::logic_error(std::string("scenario ") + sc.name + " is a " + kind_name(sc) +
                          " run, not a " + Spec::kKind + " run");
 }
 template <typename Spec>
+const Spec& spec_of(const Scenario& sc) {
+  if (const Spec* s = std::get_if<Spec>(&sc.run)) {
+    return *s;
+  }
+  wrong_kind<Spec>(sc);
+}
+template <typename Spec>
 Spec& spec_of(Scenario& sc) {
-  return const_cast<Spec&>(spec_of<Spec>(std::as_const(sc)));
+  if (Spec* s = std::get_if<Spec>(&sc.run)) {
+    return *s;
+  }
+  wrong_kind<Spec>(sc);
 }
 
 // Reads, overrides and validates a scenario file; throws ScenarioError naming the key.

@@ -29,7 +29,6 @@ const char* name_of(ArmKind k) {
 namespace {
 
 using detail::expand_case_grid;
-using detail::kAnyReal;
 using detail::read_cases;
 using detail::read_controller;
 using detail::read_references;

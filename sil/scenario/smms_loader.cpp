@@ -118,7 +118,7 @@ bool read_operator_run(TableReader& root, Scenario& s,
 }
 
 std::string check_smms(const Scenario& sc) {
-  const SmmsSpec& s = spec_of<SmmsSpec>(sc);
+  const auto& s = spec_of<SmmsSpec>(sc);
   if (sc.arms.size() != 3) {
     return "[smms] needs exactly three [[arm]] tables (the master, the leader and the follower); "
            "the file has " +

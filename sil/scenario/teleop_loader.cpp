@@ -89,7 +89,7 @@ TeleopSpec read_teleop(TableReader r) {
 }
 
 std::string check_teleop(const Scenario& s) {
-  const TeleopSpec& t = spec_of<TeleopSpec>(s);
+  const auto& t = spec_of<TeleopSpec>(s);
   if (s.arms.size() != 2) {
     return "[teleop] needs exactly two [[arm]] tables (the master and the slave); the file has " +
            std::to_string(s.arms.size());

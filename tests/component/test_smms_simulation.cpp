@@ -100,7 +100,7 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
 
 TEST(SmmsScenario, TableLoadsWithTheThesisDefaults) {
   const Scenario sc = trio();
-  const SmmsSpec& s = spec_of<SmmsSpec>(sc);
+  const auto& s = spec_of<SmmsSpec>(sc);
   EXPECT_EQ(s.leader, "L");
   EXPECT_EQ(s.rate_gain, Vec3(15.0, 15.0, 21.0));  // M_r of §7.3
   EXPECT_DOUBLE_EQ(s.object_mass_kg, 0.45);
@@ -182,7 +182,7 @@ TEST(SmmsSimulation, RunsAreRepeatableBitForBitAndHoldTheObject) {
     }
   }
   const RunResult& r = a.result();
-  const SmmsResult& smms = result_of<SmmsResult>(r);
+  const auto& smms = result_of<SmmsResult>(r);
   for (const auto& agent : r.agents) {
     EXPECT_FALSE(agent.diverged) << agent.name;
     EXPECT_EQ(agent.rejected_steps, 0U) << agent.name;

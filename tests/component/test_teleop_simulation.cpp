@@ -110,7 +110,7 @@ TEST(TeleopSimulation, TheMasterLearnsTheSlavesEnvironment) {
   // nearly vanish once the slave tracks the master). h0 = 10, t = 10 s: 0.55 mN of 56 mN.
   Simulation sim(pair({"scenario.duration_s=10", "output.metrics_from_s=5"}));
   sim.run();
-  const TeleopResult& t = result_of<TeleopResult>(sim.result());
+  const auto& t = result_of<TeleopResult>(sim.result());
   const Vec3 f(0.025, 0.04, 0.03);
   const double bias = f.norm() / (1.0 + 10.0 * 10.0);
   EXPECT_TRUE(t.force_channel);
@@ -133,7 +133,7 @@ TEST(TeleopSimulation, TheMasterLearnsTheSlavesEnvironment) {
 TEST(TeleopSimulation, PLikeHasNoForceChannel) {
   Simulation sim(pair({"teleop.scheme=\"p_like\""}));
   sim.run();
-  const TeleopResult& t = result_of<TeleopResult>(sim.result());
+  const auto& t = result_of<TeleopResult>(sim.result());
   EXPECT_FALSE(t.force_channel);
   EXPECT_EQ(t.force_error.n, 0U);
   EXPECT_EQ(t.master_error.n, 0U);  // no impedance reference

@@ -123,8 +123,8 @@ SCENARIO("Teleoperation gives the same Table 6.2 figures inside the CAN nodes (ย
         check_buses(*nodes);
       }
       THEN("the Table 6.2 statistics are within 10 % (or 20 um) of the direct call's") {
-        const TeleopResult& n = result_of<TeleopResult>(nodes->result());
-        const TeleopResult& d = result_of<TeleopResult>(direct->result());
+        const auto& n = result_of<TeleopResult>(nodes->result());
+        const auto& d = result_of<TeleopResult>(direct->result());
         INFO("SD " << n.error.stddev << " / " << d.error.stddev << ", max " << n.error.max << " / "
                    << d.error.max << ", min " << n.error.min << " / " << d.error.min);
         CHECK(close(n.error.stddev, d.error.stddev, 0.10, 20e-6));
@@ -152,8 +152,8 @@ SCENARIO("Cooperative manipulation gives the same ยง7.3 figures inside the CAN n
       check_buses(*nodes);
     }
     THEN("allocation, tracking, internal force and prediction are within 10 %") {
-      const SmmsResult& n = result_of<SmmsResult>(nodes->result());
-      const SmmsResult& d = result_of<SmmsResult>(direct->result());
+      const auto& n = result_of<SmmsResult>(nodes->result());
+      const auto& d = result_of<SmmsResult>(direct->result());
       CHECK(close(n.leader_wrench_mean.z(), d.leader_wrench_mean.z(), 0.01, 0.0));
       CHECK(close(n.follower_wrench_mean.z(), d.follower_wrench_mean.z(), 0.01, 0.0));
       CHECK(close(n.master_position_error.stddev, d.master_position_error.stddev, 0.10, 0.0));

@@ -112,6 +112,8 @@ class JointBoardParametersTest : public ::testing::Test {
     }
     return nullptr;
   }
+  // The result points into `out`: a temporary would be gone before it is read.
+  static const hal::Frame* find(std::vector<hal::Frame>&& out, std::uint32_t id) = delete;
 };
 
 TEST_F(JointBoardParametersTest, RatedTorqueScalesTargetAndActualTorque) {
@@ -234,7 +236,8 @@ TEST_F(JointBoardParametersTest, CommandSlotPicksTheTorqueAndTagsTheEmcy) {
   joint.counts = 7000;  // beyond 0x607D:2: the guard's EMCY carries the slot
   now += kMs;
   sync();
-  const hal::Frame* emcy = find(bus.take(), protocol::kCobEmcy + kNode);
+  const std::vector<hal::Frame> sent = bus.take();
+  const hal::Frame* emcy = find(sent, protocol::kCobEmcy + kNode);
   ASSERT_NE(emcy, nullptr);
   EXPECT_EQ(protocol::decode_emcy(*emcy)->vendor[0], 1);
 }

@@ -25,15 +25,17 @@ class SmmsFollowerRole {
   using Inbox = protocol::AgentInbox<protocol::SmmsForwardMessage>;
 
   // leader: the leader's agent index; the follower is slave 1 of the cooperation.
-  SmmsFollowerRole(const control::smms::Cooperation& cooperation,
-                   control::smms::CooperativeNtsm<A> law, std::uint8_t leader)
-      : cooperation_(cooperation), law_(std::move(law)), inbox_(leader) {}
+  SmmsFollowerRole(control::smms::Cooperation cooperation, control::smms::CooperativeNtsm<A> law,
+                   std::uint8_t leader)
+      : cooperation_(std::move(cooperation)), law_(std::move(law)), inbox_(leader) {}
   // The law built in place from law_args (its pose history is too large for a target's
   // stack).
   template <typename... LawArgs>
-  SmmsFollowerRole(const control::smms::Cooperation& cooperation, std::uint8_t leader,
+  SmmsFollowerRole(control::smms::Cooperation cooperation, std::uint8_t leader,
                    std::in_place_t /*tag*/, LawArgs&&... law_args)
-      : cooperation_(cooperation), law_(std::forward<LawArgs>(law_args)...), inbox_(leader) {}
+      : cooperation_(std::move(cooperation)),
+        law_(std::forward<LawArgs>(law_args)...),
+        inbox_(leader) {}
 
   Inbox& inbox() { return inbox_; }
   const Inbox& inbox() const { return inbox_; }

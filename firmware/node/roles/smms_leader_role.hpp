@@ -31,27 +31,26 @@ class SmmsLeaderRole {
   using Inbox = protocol::AgentInbox<protocol::SmmsMotionMessage>;
 
   // master: the master's agent index.
-  SmmsLeaderRole(A model, const control::smms::Cooperation& cooperation,
-                 control::smms::LeaderNtsm<A> law,
+  SmmsLeaderRole(A model, control::smms::Cooperation cooperation, control::smms::LeaderNtsm<A> law,
                  control::smms::WrenchAllocation<kSlaves> allocator,
                  control::smms::WrenchEstimator estimator, std::uint8_t master)
       : model_(std::move(model)),
-        cooperation_(cooperation),
+        cooperation_(std::move(cooperation)),
         law_(std::move(law)),
-        allocator_(std::move(allocator)),
+        allocator_(allocator),
         estimator_(std::move(estimator)),
         inbox_(master) {}
   // The law built in place from law_args (its pose history is too large for a target's
   // stack).
   template <typename... LawArgs>
-  SmmsLeaderRole(A model, const control::smms::Cooperation& cooperation,
+  SmmsLeaderRole(A model, control::smms::Cooperation cooperation,
                  control::smms::WrenchAllocation<kSlaves> allocator,
                  control::smms::WrenchEstimator estimator, std::uint8_t master,
                  std::in_place_t /*tag*/, LawArgs&&... law_args)
       : model_(std::move(model)),
-        cooperation_(cooperation),
+        cooperation_(std::move(cooperation)),
         law_(std::forward<LawArgs>(law_args)...),
-        allocator_(std::move(allocator)),
+        allocator_(allocator),
         estimator_(std::move(estimator)),
         inbox_(master) {}
 

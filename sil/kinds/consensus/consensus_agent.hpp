@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace antsm::sil {
@@ -26,7 +27,7 @@ struct InLink {
 // What the run needs of a follower, whatever its arm model.
 class ConsensusAgentBase {
  public:
-  ConsensusAgentBase() = default;
+  explicit ConsensusAgentBase(std::vector<InLink> links) : links_(std::move(links)) {}
   ConsensusAgentBase(const ConsensusAgentBase&) = delete;
   ConsensusAgentBase& operator=(const ConsensusAgentBase&) = delete;
   ConsensusAgentBase(ConsensusAgentBase&&) = delete;
@@ -57,7 +58,7 @@ class ConsensusAgentBase {
 
   const std::vector<InLink>& links() const { return links_; }
 
- protected:
+ private:
   std::vector<InLink> links_;
 };
 
@@ -70,13 +71,12 @@ class ConsensusAgent final : public ConsensusAgentBase {
 
   ConsensusAgent(const Scenario& sc, const ArmSpec& arm, std::uint64_t seed,
                  std::vector<InLink> links, const LeaderTrajectory& leader, BusTap tap)
-      : arm_(sc, arm, seed, plant_config<A>(sc, arm), std::move(tap)),
+      : ConsensusAgentBase(std::move(links)),
+        arm_(sc, arm, seed, plant_config<A>(sc, arm), std::move(tap)),
         role_(A{}, AnyConsensusLaw<A>(spec_of<ConsensusSpec>(sc).controller, leader),
-              role_config(sc, arm, links)),
+              role_config(sc, arm, this->links())),
         human_force_(arm.human_force),
-        control_period_s_(sc.control_period_s) {
-    links_ = std::move(links);
-  }
+        control_period_s_(sc.control_period_s) {}
 
   int dof() const override { return kDof; }
 

@@ -129,7 +129,7 @@ void write_estimation_plots(const Scenario& sc, const Columns& cols, const std::
 template <>
 std::string KindOf<ConsensusSpec>::describe(const Scenario& sc) const {
   const Graph g(sc.network.adjacency, sc.network.leader_weights);
-  const GraphReport r = g.report();
+  const GraphReport& r = g.report();
   return std::string("graph: leader globally reachable, followers ") +
          (r.followers_strongly_connected ? "strongly"
                                          : (r.followers_weakly_connected ? "weakly" : "not")) +

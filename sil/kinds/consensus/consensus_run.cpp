@@ -140,7 +140,8 @@ void ConsensusRun::control(const PeriodTick& tick, std::span<double> row) {
       packets_[a] = encode_for_wire(outboxes_[a], tick.now, m);
     }
     for (auto& l : links_) {
-      l->last_lost = l->channel.send(tick.now, packets_[static_cast<std::size_t>(l->from + 1)]) !=
+      const int outbox = l->from + 1;  // [0] the leader
+      l->last_lost = l->channel.send(tick.now, packets_[static_cast<std::size_t>(outbox)]) !=
                      SendResult::kQueued;
     }
   }

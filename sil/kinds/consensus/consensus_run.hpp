@@ -36,9 +36,9 @@ class ConsensusRun final : public Run {
 
  private:
   struct Link {
-    int from;  // -1: leader
-    int to;
-    std::size_t inbox;  // the link's index among the receiver's links
+    int from = -1;  // -1: leader
+    int to = 0;
+    std::size_t inbox = 0;  // the link's index among the receiver's links
     Channel<WireBytes> channel;
     bool last_lost = false;
     double max_age_s = 0.0;

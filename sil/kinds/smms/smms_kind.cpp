@@ -99,7 +99,7 @@ std::vector<PlotSpec> plot_specs(const std::string& n) {
 
 template <>
 std::string KindOf<SmmsSpec>::describe(const Scenario& sc) const {
-  const SmmsSpec& s = spec_of<SmmsSpec>(sc);
+  const auto& s = spec_of<SmmsSpec>(sc);
   return "single master, cooperating slaves: master " + s.master + ", leader " + s.leader +
          ", follower " + s.follower;
 }
@@ -111,7 +111,7 @@ std::unique_ptr<Run> KindOf<SmmsSpec>::build(const Scenario& sc, const BusTapFac
 
 template <>
 void KindOf<SmmsSpec>::add_values(const RunResult& r, std::map<std::string, double>& v) const {
-  const SmmsResult& s = result_of<SmmsResult>(r);
+  const auto& s = result_of<SmmsResult>(r);
   put_components(v, "smms.object_wrench", s.object_wrench_mean, kWrench);
   put_components(v, "smms.leader_wrench", s.leader_wrench_mean, kWrench);
   put_components(v, "smms.follower_wrench", s.follower_wrench_mean, kWrench);
@@ -162,7 +162,7 @@ void KindOf<SmmsSpec>::add_values(const RunResult& r, std::map<std::string, doub
 
 template <>
 SummarySection KindOf<SmmsSpec>::summary_section(const RunResult& r) const {
-  const SmmsResult& t = result_of<SmmsResult>(r);
+  const auto& t = result_of<SmmsResult>(r);
   SummarySection s;
   s.name = "smms";
   s.text = {{"master", t.master}, {"leader", t.leader}, {"follower", t.follower}};

@@ -263,8 +263,8 @@ void write_torques(std::ostream& m, const RunResult& r, const SmmsResult& t) {
 }  // namespace
 
 void write_smms_sections(std::ostream& m, const Scenario& sc, const RunResult& r) {
-  const SmmsSpec& s = spec_of<SmmsSpec>(sc);
-  const SmmsResult& t = result_of<SmmsResult>(r);
+  const auto& s = spec_of<SmmsSpec>(sc);
+  const auto& t = result_of<SmmsResult>(r);
   write_setup(m, sc, s, t);
   write_allocation(m, s, t);
   write_internal(m, t);

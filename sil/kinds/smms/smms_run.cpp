@@ -31,7 +31,8 @@ std::vector<double> slave_rating(const SmmsSpec& s) {
   if (s.slave_torque_limit_nm <= 0.0) {
     return {};
   }
-  return std::vector<double>(3, s.slave_torque_limit_nm);
+  std::vector<double> rating(3, s.slave_torque_limit_nm);  // one per joint board
+  return rating;
 }
 
 // What the object applies to a slave besides its payload: minus the torque part of its share.

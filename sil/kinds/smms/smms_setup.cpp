@@ -45,7 +45,7 @@ Vec3 slave_torque_max(const SmmsSpec& s) {
 }
 
 cs::Cooperation cooperation_of(const Scenario& sc) {
-  const SmmsSpec& s = spec_of<SmmsSpec>(sc);
+  const auto& s = spec_of<SmmsSpec>(sc);
   cs::Cooperation g;
   g.object.mass_kg = s.object_mass_kg;
   g.object.inertia_kgm2 = s.object_inertia.asDiagonal();
@@ -73,13 +73,13 @@ ArmPlant<RatedOmni>::Config smms_plant(const Scenario& sc, const ArmSpec& arm,
 }
 
 SmmsMasterRole make_master_role(const Scenario& sc, const ArmSpec& arm) {
-  const SmmsSpec& s = spec_of<SmmsSpec>(sc);
+  const auto& s = spec_of<SmmsSpec>(sc);
   const SmmsNominal nominal = smms_nominal(arm, PhantomOmni::limits().torque_max);
   cs::JointImpedanceConfig<3> ic;
   ic.rate_gain = s.rate_gain.asDiagonal();
   ic.admittance = s.admittance.asDiagonal();
   const Vec3 q0(arm.q0[0], arm.q0[1], arm.q0[2]);
-  return SmmsMasterRole(
+  return {
       nominal,
       required(cs::JointImpedance<SmmsNominal>::create(nominal, ic, q0), sc,
                "smms.impedance: (7.3) was refused; expected positive gains"),
@@ -88,11 +88,11 @@ SmmsMasterRole make_master_role(const Scenario& sc, const ArmSpec& arm) {
       required(math::FilteredDifferentiator<double, 6>::make(s.acceleration_filter_s,
                                                              sc.control_period_s),
                sc, "smms.acceleration_filter_s: expected a time constant above 0"),
-      kSmmsLeaderAgent);
+      kSmmsLeaderAgent};
 }
 
 SmmsLeaderRole make_leader_role(const Scenario& sc, const ArmSpec& arm, const cs::Cooperation& c) {
-  const SmmsSpec& s = spec_of<SmmsSpec>(sc);
+  const auto& s = spec_of<SmmsSpec>(sc);
   const SmmsNominal nominal = smms_nominal(arm, slave_torque_max(s));
   auto lc = with_gains<cs::LeaderNtsmConfig>(s);
   lc.nominal_delay = to_ns(s.teleop_delay_s);
@@ -111,16 +111,16 @@ SmmsLeaderRole make_leader_role(const Scenario& sc, const ArmSpec& arm, const cs
 
 SmmsFollowerRole make_follower_role(const Scenario& sc, const ArmSpec& arm,
                                     const cs::Cooperation& c) {
-  const SmmsSpec& s = spec_of<SmmsSpec>(sc);
+  const auto& s = spec_of<SmmsSpec>(sc);
   const SmmsNominal nominal = smms_nominal(arm, slave_torque_max(s));
   auto fc = with_gains<cs::CooperativeNtsmConfig>(s);
   fc.neighbour_delay = to_ns(s.cooperation_delay_s);
   fc.target_delay = to_ns(s.teleop_delay_s + s.cooperation_delay_s);
   fc.delay_rate_bound = s.delay_rate_bound;
-  return SmmsFollowerRole(c,
-                          required(cs::CooperativeNtsm<SmmsNominal>::create(nominal, fc), sc,
-                                   "smms: the follower law (7.35) refused its gains or delays"),
-                          kSmmsLeaderAgent);
+  return {c,
+          required(cs::CooperativeNtsm<SmmsNominal>::create(nominal, fc), sc,
+                   "smms: the follower law (7.35) refused its gains or delays"),
+          kSmmsLeaderAgent};
 }
 
 }  // namespace antsm::sil

@@ -31,7 +31,7 @@ const char* scheme_label(const std::string& scheme) {
 }
 
 void write_setup(std::ostream& m, const Scenario& sc, const TeleopResult& t) {
-  const TeleopSpec& s = spec_of<TeleopSpec>(sc);
+  const auto& s = spec_of<TeleopSpec>(sc);
   m << "## Set-up\n\n"
     << "- Scheme: " << scheme_label(t.scheme) << ".\n"
     << "- Master " << t.master << ", slave " << t.slave << " (Phantom Omni); delays T1 (master"
@@ -120,7 +120,7 @@ void write_force_and_torques(std::ostream& m, const RunResult& r, const TeleopRe
 
 template <>
 std::string KindOf<TeleopSpec>::describe(const Scenario& sc) const {
-  const TeleopSpec& t = spec_of<TeleopSpec>(sc);
+  const auto& t = spec_of<TeleopSpec>(sc);
   return std::string("teleoperation (") + name_of(t.scheme) + "): master " + t.master + ", slave " +
          t.slave;
 }
@@ -133,7 +133,7 @@ std::unique_ptr<Run> KindOf<TeleopSpec>::build(const Scenario& sc,
 
 template <>
 void KindOf<TeleopSpec>::add_values(const RunResult& r, std::map<std::string, double>& v) const {
-  const TeleopResult& t = result_of<TeleopResult>(r);
+  const auto& t = result_of<TeleopResult>(r);
   put_box(v, "teleop.error", t.error);
   if (t.master_error.n > 0) {
     put_box(v, "teleop.master_error", t.master_error);
@@ -164,7 +164,7 @@ void KindOf<TeleopSpec>::add_values(const RunResult& r, std::map<std::string, do
 
 template <>
 SummarySection KindOf<TeleopSpec>::summary_section(const RunResult& r) const {
-  const TeleopResult& t = result_of<TeleopResult>(r);
+  const auto& t = result_of<TeleopResult>(r);
   SummarySection s;
   s.name = "teleop";
   s.text = {{"scheme", t.scheme}, {"master", t.master}, {"slave", t.slave}};
@@ -179,7 +179,7 @@ SummarySection KindOf<TeleopSpec>::summary_section(const RunResult& r) const {
 template <>
 std::string KindOf<TeleopSpec>::report(const Scenario& sc, const RunResult& r,
                                        bool with_plots) const {
-  const TeleopResult& t = result_of<TeleopResult>(r);
+  const auto& t = result_of<TeleopResult>(r);
   std::ostringstream m;
   write_page_head(m, sc, r, t.scheme);
   write_setup(m, sc, t);

@@ -37,7 +37,7 @@ class TeleopRun final : public Run {
   std::vector<std::string> columns() const override;
   void control(const PeriodTick& tick, std::span<double> row) override;
   void advance(const PeriodTick& tick) override;
-  void finish(const CsvTable& timeseries, RunResult& result) override;
+  void finish(const CsvTable& table, RunResult& result) override;
 
  private:
   // The metrics window and the run-long maxima.

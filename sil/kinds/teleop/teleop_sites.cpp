@@ -36,7 +36,7 @@ ct::MasterAdaptiveNtsmConfig master_config(const TeleopSpec& t) {
 }
 
 ct::ImpedanceReference<3> impedance(const Scenario& sc, const ArmSpec& arm, const Vec3& f_h0) {
-  const TeleopSpec& t = spec_of<TeleopSpec>(sc);
+  const auto& t = spec_of<TeleopSpec>(sc);
   ct::ImpedanceConfig<3> c;
   c.inertia = t.inertia.asDiagonal();
   c.damping = t.damping.asDiagonal();
@@ -67,7 +67,7 @@ TeleopMasterSite::TeleopMasterSite(const Scenario& sc, const ArmSpec& arm, const
 
 TeleopMasterSite::Role TeleopMasterSite::make(const Scenario& sc, const ArmSpec& arm,
                                               const Vec3& f_h0) {
-  const TeleopSpec& t = spec_of<TeleopSpec>(sc);
+  const auto& t = spec_of<TeleopSpec>(sc);
   const TeleopNominal nominal = teleop_nominal(arm);
   if (t.scheme == TeleopScheme::kPLike) {
     return Role(std::in_place_index<1>, nominal, PLike(nominal, p_like_gains(t)), std::nullopt,
@@ -83,7 +83,7 @@ TeleopMasterSite::Role TeleopMasterSite::make(const Scenario& sc, const ArmSpec&
 TeleopSlaveSite::TeleopSlaveSite(const Scenario& sc, const ArmSpec& arm) : role_(make(sc, arm)) {}
 
 TeleopSlaveSite::Role TeleopSlaveSite::make(const Scenario& sc, const ArmSpec& arm) {
-  const TeleopSpec& t = spec_of<TeleopSpec>(sc);
+  const auto& t = spec_of<TeleopSpec>(sc);
   const TeleopNominal nominal = teleop_nominal(arm);
   if (t.scheme == TeleopScheme::kPLike) {
     return Role(std::in_place_index<2>, nominal, PLike(nominal, p_like_gains(t)), std::nullopt,
