@@ -27,6 +27,7 @@ option(ANTSM_UNIT_TESTS "Build the GoogleTest unit tests of the firmware" ON)
 option(ANTSM_VCAN_NODES "Build the vcan node processes and the live SocketCAN tests" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/toolchain/cmake")
+include(AntsmCompilerCache)
 include(AntsmCompileOptions)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

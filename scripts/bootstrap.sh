@@ -22,6 +22,7 @@ host_packages=(
   libtomlplusplus-dev
   python3 python3-matplotlib
   clang clang-format clang-tidy libclang-rt-14-dev
+  ccache
   valgrind
   tshark
 )

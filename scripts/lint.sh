@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Static checks: `lint.sh format` (clang-format, no changes allowed) and
 # `lint.sh tidy BUILD_DIR` (clang-tidy with .clang-tidy on every firmware/hal/sil source,
-# findings are errors). Test sources are compiled with the full warning set but not
-# clang-tidied: at ~25 s per translation unit that would double the CI time.
+# findings are errors; clean results are cached by content, scripts/clang_tidy_cached.py).
+# Test sources are compiled with the full warning set but not clang-tidied: at ~25 s per
+# translation unit that would double the CI time.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -16,16 +17,10 @@ case "${1:-}" in
   tidy)
     build="${2:?usage: lint.sh tidy BUILD_DIR}"
     [[ -f "$build/compile_commands.json" ]] || { echo "lint: no $build/compile_commands.json (configure first)" >&2; exit 2; }
-    # GCC-only warning flags in the compile database are not clang errors.
-    run-clang-tidy -p "$build" -j "$(nproc)" -quiet -extra-arg=-Wno-unknown-warning-option \
-      "$root/(firmware|hal|sil)/.*\.cpp\$" \
-      > "$build/clang-tidy.log" 2>&1 || true
-    if grep -qE "(warning|error):" "$build/clang-tidy.log"; then
-      grep -E -A3 "(warning|error):" "$build/clang-tidy.log" | head -200
-      echo "clang-tidy: findings above (full log: $build/clang-tidy.log)" >&2
-      exit 1
-    fi
-    echo "clang-tidy: clean ($(git ls-files -co --exclude-standard -- 'firmware/*.cpp' 'hal/*.cpp' 'sil/*.cpp' | wc -l) translation units)"
+    # GCC-only warning flags in the compile database are not clang errors (the script adds
+    # -Wno-unknown-warning-option). Clean results are cached by content: see the script.
+    python3 "$root/scripts/clang_tidy_cached.py" "$build" "$root/(firmware|hal|sil)/.*\.cpp\$" \
+      -j "$(nproc)" --log "$build/clang-tidy.log"
     ;;
   *)
     echo "usage: lint.sh format | tidy BUILD_DIR" >&2

@@ -21,6 +21,14 @@ stage() {
 }
 
 stage "bootstrap" scripts/bootstrap.sh host
+# What ccache served during this run (the compilers run through it: AntsmCompilerCache.cmake).
+ccache_stats() {
+  command -v ccache >/dev/null || { echo "0 0"; return 0; }
+  ccache --print-stats 2>/dev/null |
+    awk '$1 ~ /^(direct_cache_hit|preprocessed_cache_hit)$/ {h += $2} $1 == "cache_miss" {m = $2}
+         END {print h + 0, m + 0}'
+}
+read -r ccache_hits0 ccache_misses0 < <(ccache_stats)
 stage "format" scripts/lint.sh format
 stage "configure host-release" cmake --preset host-release
 stage "build host-release" cmake --build --preset host-release
@@ -40,3 +48,9 @@ stage "clang-tidy" scripts/lint.sh tidy build/host-release
 echo
 echo "=== all tests passed"
 printf '  %s\n' "${timings[@]}"
+echo "  total                        $((SECONDS))s"
+if command -v ccache >/dev/null; then
+  read -r ccache_hits ccache_misses < <(ccache_stats)
+  echo "  ccache: $((ccache_hits - ccache_hits0)) objects from the cache," \
+    "$((ccache_misses - ccache_misses0)) compiled"
+fi

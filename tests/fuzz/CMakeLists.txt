@@ -21,6 +21,9 @@ endif()
 
 get_filename_component(antsm_root "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# ccache, as for the main project (toolchain/cmake/AntsmCompilerCache.cmake).
+list(APPEND CMAKE_MODULE_PATH "${antsm_root}/toolchain/cmake")
+include(AntsmCompilerCache)
 
 # Instrumentation and sanitizers for every object; libFuzzer's main at link time.
 add_library(fuzz_flags INTERFACE)

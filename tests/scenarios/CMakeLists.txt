@@ -17,5 +17,7 @@ target_link_libraries(antsm_scenario_specs PRIVATE antsm_sil Catch2::Catch2 ants
                       antsm_sanitizers)
 # Catch2's runner instantiates libstdc++'s <regex>, where GCC 12 with the sanitizers reports a
 # -Wmaybe-uninitialized false positive inside std::function; the specs themselves keep it.
-set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+# The runner is compiled without optimisation: at -O3 it was the build's second-longest unit
+# (50 s), and it only parses options and prints results.
+set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "-O0;-Wno-maybe-uninitialized")
 catch_discover_tests(antsm_scenario_specs PROPERTIES LABELS "scenario")

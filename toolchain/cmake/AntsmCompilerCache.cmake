@@ -1,0 +1,30 @@
+# ccache as the compiler launcher of every build (host and cross), when it is installed and
+# the user has not chosen a launcher. ccache keys each object on the preprocessed source, the
+# compiler and its arguments, so nothing it returns can outlive a change to what the object
+# was built from; `make test` on a machine that has built before recompiles only what changed.
+#
+# The settings, passed in the environment of each compile so that no user configuration is
+# needed or changed:
+#   CCACHE_BASEDIR      the repository: paths inside it are hashed relative to it, so two
+#                       clones of the repository share their objects;
+#   CCACHE_NOHASHDIR    the build directory is not part of the key (-g objects name it in their
+#                       debug information only);
+#   CCACHE_SLOPPINESS   pch_defines,time_macros: what ccache needs to cache translation units
+#                       that use the precompiled headers of the test programs (the .gch/.pch
+#                       itself is still hashed, so a changed header misses); Clang also
+#                       needs its precompiled headers built without a time stamp.
+option(ANTSM_CCACHE "Compile through ccache when it is installed" ON)
+if(ANTSM_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER AND NOT CMAKE_C_COMPILER_LAUNCHER)
+  find_program(ANTSM_CCACHE_PROGRAM ccache)
+  if(ANTSM_CCACHE_PROGRAM)
+    get_filename_component(antsm_repository "${CMAKE_CURRENT_LIST_DIR}/../.." ABSOLUTE)
+    set(antsm_launcher
+        env "CCACHE_BASEDIR=${antsm_repository}" CCACHE_NOHASHDIR=1
+        CCACHE_SLOPPINESS=pch_defines,time_macros
+        "${ANTSM_CCACHE_PROGRAM}")
+    set(CMAKE_C_COMPILER_LAUNCHER ${antsm_launcher})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${antsm_launcher})
+    add_compile_options("$<$<COMPILE_LANG_AND_ID:CXX,Clang>:SHELL:-Xclang -fno-pch-timestamp>")
+    message(STATUS "antsm: compiling through ${ANTSM_CCACHE_PROGRAM}")
+  endif()
+endif()
