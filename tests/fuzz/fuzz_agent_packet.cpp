@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <cstring>
 #include <span>
+#include <string>
 #include <string_view>
 
 namespace antsm::fuzz {
@@ -49,8 +50,10 @@ std::string_view layout(std::uint8_t type) {
       return "ddddddddddddddddddd";  // 19
     case 5:
       return "ddddddddddddddddddddddddddddddqb";  // Theta 18, X 6, x_dot 6, stamp, valid
-    case 6:
-      return "dddddddddddddddddddddddddddddddddddddddddddddb";  // 19 + 19 + 6, valid
+    case 6: {
+      static const std::string kForward = std::string(19 + 19 + 6, 'd') + "b";  // + valid
+      return kForward;
+    }
     default:
       return "";
   }
