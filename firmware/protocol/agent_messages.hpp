@@ -27,6 +27,8 @@ namespace antsm::protocol {
 
 namespace detail {
 
+inline constexpr std::size_t kF64 = 8;  // bytes of one float64 field
+
 template <typename S, typename V>
 void state_fields(S& s, V& v) {
   v(s.pose);
@@ -37,7 +39,7 @@ void state_fields(S& s, V& v) {
   v(s.regressor);
   v(s.inertia_pinv_norm);
 }
-inline constexpr std::size_t kStateBytes = 25U * 8U;
+inline constexpr std::size_t kStateBytes = 25 * kF64;
 
 template <typename S, typename V>
 void motion_fields(S& m, V& v) {
@@ -45,7 +47,7 @@ void motion_fields(S& m, V& v) {
   v(m.twist);
   v(m.accel);
 }
-inline constexpr std::size_t kMotionBytes = 19U * 8U;
+inline constexpr std::size_t kMotionBytes = 19 * kF64;
 
 template <typename S, typename V>
 void environment_fields(S& e, V& v) {
@@ -75,7 +77,7 @@ struct StateMessage {
 // the P-like law of [88].
 struct TeleopMasterMessage {
   static constexpr AgentMessageType kType = AgentMessageType::kTeleopMaster;
-  static constexpr std::size_t kBodyBytes = detail::kStateBytes + 3U * 8U;
+  static constexpr std::size_t kBodyBytes = detail::kStateBytes + 3 * detail::kF64;
   control::AgentState state{};
   Vec3 q = Vec3::Zero();
 
@@ -90,7 +92,7 @@ struct TeleopMasterMessage {
 // direct transmission) and the joint angles (P-like).
 struct TeleopSlaveMessage {
   static constexpr AgentMessageType kType = AgentMessageType::kTeleopSlave;
-  static constexpr std::size_t kBodyBytes = detail::kEnvironmentBytes<3> + 6U * 8U;
+  static constexpr std::size_t kBodyBytes = detail::kEnvironmentBytes<3> + 6 * detail::kF64;
   control::teleop::EnvironmentPacket<3> environment{};
   Vec3 f_e = Vec3::Zero();
   Vec3 q = Vec3::Zero();
@@ -131,7 +133,7 @@ struct SmmsWrenchMessage {
 // allocated wrench h_1 (world axes).
 struct SmmsForwardMessage {
   static constexpr AgentMessageType kType = AgentMessageType::kSmmsForward;
-  static constexpr std::size_t kBodyBytes = 2 * detail::kMotionBytes + 6U * 8U + 1;
+  static constexpr std::size_t kBodyBytes = 2 * detail::kMotionBytes + 6 * detail::kF64 + 1;
   control::smms::TaskMotion leader{};
   control::smms::TaskMotion target{};
   Vec6 wrench = Vec6::Zero();
