@@ -25,6 +25,7 @@ import re
 import shlex
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -132,9 +133,12 @@ def check_unit(entry, build, tool, base_digest, cache):
     output = res.stdout + res.stderr
     clean = res.returncode == 0 and not FINDING.search(output)
     if clean and marker is not None:
-        tmp = marker.with_suffix(".tmp%d" % os.getpid())
-        tmp.write_text(entry["file"] + "\n")
-        tmp.replace(marker)
+        tmp = marker.with_suffix(".tmp%d.%d" % (os.getpid(), threading.get_ident()))
+        try:
+            tmp.write_text(entry["file"] + "\n")
+            tmp.replace(marker)
+        except OSError:
+            pass  # a full or read-only cache only costs the next run time
     return entry["file"], False, "" if clean else output, time.monotonic() - t0
 
 
@@ -180,8 +184,12 @@ def main():
          repo_config_digest(root)).encode()).hexdigest()
     cache = cache_dir()
     if cache is not None:
-        cache.mkdir(parents=True, exist_ok=True)
-        prune(cache)
+        try:
+            cache.mkdir(parents=True, exist_ok=True)
+            prune(cache)
+        except OSError as err:
+            print("clang-tidy: no result cache (%s: %s); checking every unit" % (cache, err))
+            cache = None
 
     hits, failures, log = 0, [], []
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, opts.j)) as pool:
