@@ -22,9 +22,21 @@ if(ANTSM_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER AND NOT CMAKE_C_COMPILER_LAU
         env "CCACHE_BASEDIR=${antsm_repository}" CCACHE_NOHASHDIR=1
         CCACHE_SLOPPINESS=pch_defines,time_macros
         "${ANTSM_CCACHE_PROGRAM}")
-    set(CMAKE_C_COMPILER_LAUNCHER ${antsm_launcher})
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${antsm_launcher})
-    add_compile_options("$<$<COMPILE_LANG_AND_ID:CXX,Clang>:SHELL:-Xclang -fno-pch-timestamp>")
-    message(STATUS "antsm: compiling through ${ANTSM_CCACHE_PROGRAM}")
+    # ccache fails every compile when its cache directory is unusable (a read-only or
+    # missing home, say): one trial compile decides, and the build goes without it then.
+    set(antsm_probe "${CMAKE_BINARY_DIR}/CMakeFiles/antsm-ccache-probe.cpp")
+    file(WRITE "${antsm_probe}" "int antsm_ccache_probe() { return 1; }\n")
+    execute_process(COMMAND ${antsm_launcher} "${CMAKE_CXX_COMPILER}" -c "${antsm_probe}"
+                            -o "${antsm_probe}.o"
+                    RESULT_VARIABLE antsm_probe_rc OUTPUT_QUIET ERROR_VARIABLE antsm_probe_err)
+    if(antsm_probe_rc EQUAL 0)
+      set(CMAKE_C_COMPILER_LAUNCHER ${antsm_launcher})
+      set(CMAKE_CXX_COMPILER_LAUNCHER ${antsm_launcher})
+      add_compile_options("$<$<COMPILE_LANG_AND_ID:CXX,Clang>:SHELL:-Xclang -fno-pch-timestamp>")
+      message(STATUS "antsm: compiling through ${ANTSM_CCACHE_PROGRAM}")
+    else()
+      string(STRIP "${antsm_probe_err}" antsm_probe_err)
+      message(STATUS "antsm: not using ccache, its trial compile failed: ${antsm_probe_err}")
+    endif()
   endif()
 endif()
