@@ -1,4 +1,5 @@
 #include "firmware/node/joint_board.hpp"
+#include "tests/support/fake_board_io.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,31 +12,8 @@ namespace {
 
 using protocol::CanFrame;
 
-struct FakeBus {
-  std::vector<hal::Frame> sent;
-  std::size_t mailboxes = 1000;
-  hal::SendResult send(const hal::Frame& f) {
-    if (sent.size() >= mailboxes) {
-      return hal::SendResult::kMailboxesFull;
-    }
-    sent.push_back(f);
-    return hal::SendResult::kQueued;
-  }
-  bool receive(hal::Frame& /*out*/) { return false; }
-  hal::BusStatus status() const { return {}; }
-  std::vector<hal::Frame> take() {
-    std::vector<hal::Frame> out;
-    out.swap(sent);
-    return out;
-  }
-};
-
-struct FakeJoint {
-  std::int32_t counts = 0;
-  float torque = 0.0F;
-  std::int32_t encoder_counts() const { return counts; }
-  void apply_torque(float t) { torque = t; }
-};
+using test::FakeBus;
+using test::FakeJoint;
 
 // A joint with a tachometer (hal::JointVelocitySensor).
 struct TachoJoint : FakeJoint {

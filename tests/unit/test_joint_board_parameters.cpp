@@ -3,6 +3,7 @@
 // dictionary at every use. SDO writes are refused while torque is enabled, so each test
 // writes before enabling (or in the watchdog's fault) and then looks at the next use.
 #include "firmware/node/joint_board.hpp"
+#include "tests/support/fake_board_io.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,27 +15,8 @@ namespace {
 
 namespace cw = protocol::controlword;
 
-struct FakeBus {
-  std::vector<hal::Frame> sent;
-  hal::SendResult send(const hal::Frame& f) {
-    sent.push_back(f);
-    return hal::SendResult::kQueued;
-  }
-  bool receive(hal::Frame& /*out*/) { return false; }
-  hal::BusStatus status() const { return {}; }
-  std::vector<hal::Frame> take() {
-    std::vector<hal::Frame> out;
-    out.swap(sent);
-    return out;
-  }
-};
-
-struct FakeJoint {
-  std::int32_t counts = 0;
-  float torque = 0.0F;
-  std::int32_t encoder_counts() const { return counts; }
-  void apply_torque(float t) { torque = t; }
-};
+using test::FakeBus;
+using test::FakeJoint;
 
 constexpr std::uint8_t kNode = 0x11;
 constexpr TimeNs kMs = 1'000'000;
