@@ -8,11 +8,12 @@
 #pragma once
 
 #include "firmware/math/types.hpp"
+#include "sil/common/time.hpp"
 #include "sil/net/delay_model.hpp"
 #include "sil/net/gilbert_elliott.hpp"
 
 #include <algorithm>
-#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -114,7 +115,7 @@ class Channel {
     stats_.delay_sum_s += d;
     stats_.delay_min_s = first ? d : std::min(stats_.delay_min_s, d);
     stats_.delay_max_s = first ? d : std::max(stats_.delay_max_s, d);
-    const TimeNs arrive = now + static_cast<TimeNs>(std::llround(d * 1e9));
+    const TimeNs arrive = now + to_ns(d);
     // Insert keeping arrival order; delays vary little, so this is near the back.
     auto pos = queue_.end();
     while (pos != queue_.begin() && (pos - 1)->arrive > arrive) {

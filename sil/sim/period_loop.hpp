@@ -6,6 +6,7 @@
 // into the result.
 #pragma once
 
+#include "sil/common/time.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/period_tick.hpp"
 #include "sil/sim/run_result.hpp"
@@ -22,7 +23,7 @@ namespace antsm::sil {
 template <typename Control, typename Advance>
 void run_periods(const Scenario& sc, const std::function<void(double)>& progress, RunResult& result,
                  Control&& control, Advance&& advance) {
-  const auto period_ns = static_cast<TimeNs>(std::llround(sc.control_period_s * 1e9));
+  const auto period_ns = to_ns(sc.control_period_s);
   const auto steps = static_cast<std::uint64_t>(std::llround(sc.duration_s / sc.control_period_s));
   const auto packet_every =
       static_cast<std::uint64_t>(std::llround(sc.network.packet_period_s / sc.control_period_s));

@@ -13,6 +13,7 @@
 #include "firmware/math/filtered_differentiator.hpp"
 #include "firmware/node/arm_role.hpp"
 #include "sil/common/random.hpp"
+#include "sil/common/time.hpp"
 #include "sil/plant/arm_plant.hpp"
 #include "sil/plant/disturbance.hpp"
 #include "sil/plant/joint_sensor.hpp"
@@ -149,8 +150,7 @@ class SimArm {
   // noise where the law reads it); the samples between SYNCs have a stream of their own.
   void sample(JointSensor<kDof>& sensor, double t_s) {
     const JointVector qd = plant_.qd();
-    bus_->sample(static_cast<TimeNs>(std::llround(t_s * 1e9)), sensor.measure(plant_.q(), t_s),
-                 velocity_sensor_ ? &qd : nullptr);
+    bus_->sample(to_ns(t_s), sensor.measure(plant_.q(), t_s), velocity_sensor_ ? &qd : nullptr);
   }
 
   void make_bus(const Scenario& sc, const ArmSpec& arm, BusTap tap,
@@ -162,7 +162,7 @@ class SimArm {
     c.max_torque_permille = static_cast<std::uint16_t>(arm.max_torque_permille);
     c.counts_per_rev =
         arm.encoder_counts_per_rev > 0.0 ? arm.encoder_counts_per_rev : kIdealCountsPerRev;
-    c.period = static_cast<TimeNs>(std::llround(sc.control_period_s * 1e9));
+    c.period = to_ns(sc.control_period_s);
     c.bitrate_bps = sc.bus_bitrate_bps;
     bus_ = std::make_unique<NodeBus<kDof>>(c);
     if (tap) {

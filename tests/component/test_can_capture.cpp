@@ -2,6 +2,8 @@
 // nanosecond format, LINKTYPE_CAN_SOCKETCAN with the identifier in network byte order).
 #include "sil/report/can_capture.hpp"
 
+#include "tests/support/scratch_path.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -46,7 +48,7 @@ TEST(CanCapture, RecordIsSocketcanCanFrameInNetworkOrder) {
 }
 
 TEST(CanCapture, FileHasHeaderAndOneRecordPerFrame) {
-  const auto dir = std::filesystem::temp_directory_path() / "antsm-capture-test";
+  const auto dir = test::scratch_path("capture");
   std::filesystem::create_directories(dir);
   const auto path = dir / "bus.pcap";
   std::filesystem::remove(path);
@@ -76,7 +78,7 @@ TEST(CanCapture, FileHasHeaderAndOneRecordPerFrame) {
 }
 
 TEST(CanCapture, AbandonedCaptureLeavesNoFile) {
-  const auto path = std::filesystem::temp_directory_path() / "antsm-capture-abandoned.pcap";
+  const auto path = test::scratch_path("abandoned.pcap");
   std::filesystem::remove(path);
   {
     CanCapture c(path);

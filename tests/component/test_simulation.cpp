@@ -2,6 +2,8 @@
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/simulation.hpp"
 
+#include "tests/support/scratch_path.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -67,7 +69,7 @@ TEST(Simulation, RecordsTheDocumentedColumns) {
 TEST(Simulation, WritesAllOutputsAtomically) {
   Simulation s(load_scenario(bundled("omni-network-pd"), short_run(3)));
   s.run();
-  const auto dir = std::filesystem::temp_directory_path() / "antsm_sim_outputs";
+  const auto dir = test::scratch_path("outputs");
   std::filesystem::remove_all(dir);
   write_run_outputs(s, dir, false);
   for (const char* f : {"timeseries.csv", "summary.json", "report.md"}) {

@@ -8,6 +8,8 @@
 #include "sil/scenario/toml_reader.hpp"
 #include "sil/sim/simulation.hpp"
 
+#include "tests/support/scratch_path.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -69,7 +71,7 @@ q0 = [-0.3, 0.3, -0.8]
 )toml";
 
 std::filesystem::path write_trio(const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / "antsm_smms_trio.toml";
+  const auto p = test::scratch_path("trio.toml");
   std::ofstream(p) << text;
   return p;
 }

@@ -4,6 +4,8 @@
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/simulation.hpp"
 
+#include "tests/support/scratch_path.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -63,7 +65,7 @@ environment = { constant = [0.025, 0.04, 0.03] }
 )toml";
 
 Scenario pair(const std::vector<std::string>& sets = {}) {
-  const auto p = std::filesystem::temp_directory_path() / "antsm_teleop_pair.toml";
+  const auto p = test::scratch_path("pair.toml");
   std::ofstream(p) << kPair;
   Scenario s = load_scenario(p.string(), sets);
   std::filesystem::remove(p);

@@ -9,7 +9,7 @@
 namespace antsm::protocol {
 namespace {
 
-ObjectDictionary<8> dictionary() {
+ObjectDictionary<8> od_test_dictionary() {
   ObjectDictionary<8> od;
   od.add({0x1000, 0, OdType::kU32, OdAccess::kConst, 0, 0xFFFFFFFF, 0x00020192});
   od.add({0x1017, 0, OdType::kU16, OdAccess::kReadWrite, 0, 0xFFFF, 100});
@@ -35,7 +35,7 @@ TEST(OdResult, EachResultHasItsCiA301AbortCode) {
 }
 
 TEST(ObjectDictionary, ClientReadsAnswerBytesOrWhyNot) {
-  const auto od = dictionary();
+  const auto od = od_test_dictionary();
   const OdRead device = od.read(0x1000, 0);
   EXPECT_EQ(device.result, OdResult::kOk);
   EXPECT_EQ(device.raw, 0x00020192U);
@@ -47,7 +47,7 @@ TEST(ObjectDictionary, ClientReadsAnswerBytesOrWhyNot) {
 }
 
 TEST(ObjectDictionary, ClientWritesAreCheckedInCiA301Order) {
-  auto od = dictionary();
+  auto od = od_test_dictionary();
   // Each failure is reported before the next check would run: access before size, size
   // before the node's consent, consent before range.
   EXPECT_EQ(od.write(0x1018, 1, 5, 1, false), OdResult::kReadOnly);
@@ -70,7 +70,7 @@ constexpr OdKey<std::int16_t> kTarget{0x6071};
 constexpr OdKey<std::uint32_t> kVendor{0x1018, 1};
 
 TEST(ObjectDictionary, TypedKeysReadTheEntryAsItsType) {
-  auto od = dictionary();
+  auto od = od_test_dictionary();
   ASSERT_EQ(od.set(kTarget, -500), OdResult::kOk);
   static_assert(std::is_same_v<decltype(od.get(kTarget)), std::int16_t>);
   EXPECT_EQ(od.get(kTarget), -500);
@@ -88,7 +88,7 @@ TEST(ObjectDictionary, TypedKeysReadTheEntryAsItsType) {
 }
 
 TEST(ObjectDictionary, SlotsNeedASealedDictionaryAndPublishWithinRange) {
-  auto od = dictionary();
+  auto od = od_test_dictionary();
   EXPECT_FALSE(od.slot(kTarget).valid());  // positions may still move
   od.seal();
   EXPECT_FALSE(od.add({0x2001, 0, OdType::kU8, OdAccess::kReadWrite, 0, 1, 0}));
@@ -108,7 +108,7 @@ TEST(ObjectDictionary, SlotsNeedASealedDictionaryAndPublishWithinRange) {
 }
 
 TEST(ObjectDictionary, RevisionMovesOnConfigurationWritesOnly) {
-  auto od = dictionary();
+  auto od = od_test_dictionary();
   od.seal();
   const std::uint32_t r0 = od.revision();
   EXPECT_TRUE(od.publish(od.slot(kTarget), 100));  // process data: no change of configuration

@@ -7,7 +7,7 @@ namespace {
 
 constexpr std::uint8_t kNode = 0x11;
 
-ObjectDictionary<8> dictionary() {
+ObjectDictionary<8> sdo_test_dictionary() {
   ObjectDictionary<8> od;
   od.add({0x1000, 0, OdType::kU32, OdAccess::kConst, 0, 0xFFFFFFFF, 0x00020192});
   od.add({0x1017, 0, OdType::kU16, OdAccess::kReadWrite, 0, 0xFFFF, 100});
@@ -24,7 +24,7 @@ std::uint32_t abort_code(const CanFrame& r) {
 }
 
 TEST(SdoServer, ExpeditedUploadOfEachSize) {
-  auto od = dictionary();
+  auto od = sdo_test_dictionary();
   SdoServer s(kNode);
   const auto r = s.handle(SdoServer::upload_request(kNode, 0x1000, 0), od);
   ASSERT_TRUE(r.has_value());
@@ -42,7 +42,7 @@ TEST(SdoServer, ExpeditedUploadOfEachSize) {
 }
 
 TEST(SdoServer, ExpeditedDownloadWithRangeAndSignedValues) {
-  auto od = dictionary();
+  auto od = sdo_test_dictionary();
   SdoServer s(kNode);
   auto r = s.handle(SdoServer::download_request(kNode, 0x1017, 0, 250, 2), od);
   EXPECT_EQ(r->data[0], 0x60);
@@ -63,7 +63,7 @@ TEST(SdoServer, ExpeditedDownloadWithRangeAndSignedValues) {
 }
 
 TEST(SdoServer, AbortCodesOfCiA301) {
-  auto od = dictionary();
+  auto od = sdo_test_dictionary();
   SdoServer s(kNode);
   EXPECT_EQ(abort_code(*s.handle(SdoServer::upload_request(kNode, 0x1234, 0), od)),
             sdo_abort::kNoObject);
@@ -93,7 +93,7 @@ TEST(SdoServer, AbortCodesOfCiA301) {
 }
 
 TEST(SdoServer, ShortFramesAndOtherNodesGetNoAnswer) {
-  auto od = dictionary();
+  auto od = sdo_test_dictionary();
   SdoServer s(kNode);
   CanFrame f = SdoServer::upload_request(kNode, 0x1000, 0);
   f.dlc = 4;

@@ -8,6 +8,8 @@
 #include "firmware/math/ldlt.hpp"
 #include "firmware/model/phantom_omni.hpp"
 
+#include "tests/support/law_fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,7 +19,7 @@ namespace antsm::control {
 namespace {
 
 using model::PhantomOmni;
-constexpr TimeNs kPeriod = 1'000'000;
+using test::kControlPeriod;
 
 struct ProbeConfig : AdaptiveGains {
   bool adapt = true;
@@ -118,7 +120,7 @@ TEST(SlidingLawCore, WaitingHoldsGravityAndLeavesTheEstimate) {
   ProbeInput in;
   in.heard = false;
   law.step(in);
-  in.now += kPeriod;
+  in.now += kControlPeriod;
   const ProbeOutput out = law.step(in);
   EXPECT_TRUE(out.waiting);
   EXPECT_EQ(out.status, StepStatus::kOk);
@@ -175,7 +177,7 @@ TEST(SlidingLawCore, EstimateStepsByEulerOverThePeriodUpToItsCeiling) {
   for (int k = 0; k < 3; ++k) {
     weighted += std::pow(std::abs(in.e_dot(k)), 1.4);
   }
-  in.now += 2 * kPeriod;
+  in.now += 2 * kControlPeriod;
   const ProbeOutput second = law.step(in);
   const double rate = 1.4 * 2.0 * weighted * second.inertia_pinv_norm * second.regressor;
   EXPECT_NEAR(law.theta_hat(), 0.25 + rate * 2e-3, 1e-12 * (1.0 + rate));
@@ -188,7 +190,7 @@ TEST(SlidingLawCore, EstimateStepsByEulerOverThePeriodUpToItsCeiling) {
   c.theta_max = 0.26;
   ProbeLaw capped(PhantomOmni(), c);
   for (int k = 0; k < 50; ++k) {
-    in.now += kPeriod;
+    in.now += kControlPeriod;
     capped.step(in);
   }
   EXPECT_EQ(capped.theta_hat(), 0.26);
@@ -196,7 +198,7 @@ TEST(SlidingLawCore, EstimateStepsByEulerOverThePeriodUpToItsCeiling) {
   c.adapt = false;
   ProbeLaw frozen(PhantomOmni(), c);
   for (int k = 0; k < 5; ++k) {
-    in.now += kPeriod;
+    in.now += kControlPeriod;
     frozen.step(in);
   }
   EXPECT_EQ(frozen.theta_hat(), 0.25);

@@ -6,6 +6,7 @@
 #include "firmware/control/smms/leader_ntsm.hpp"
 
 #include "firmware/model/model_uncertainty.hpp"
+#include "tests/support/law_fixtures.hpp"
 #include "tests/support/omni_plant.hpp"
 
 #include <gtest/gtest.h>
@@ -23,7 +24,7 @@ namespace {
 
 using model::PhantomOmni;
 using Follower = CooperativeNtsm<PhantomOmni>;
-constexpr TimeNs kPeriod = 1'000'000;
+using test::kControlPeriod;
 
 double signed_pow(double x, double a) {
   return (x < 0.0 ? -1.0 : 1.0) * std::pow(std::abs(x), a);
@@ -114,18 +115,18 @@ TEST(SmmsCooperativeNtsm, OneStepEqualsTheFollowerLaw735) {
 
 TEST(SmmsCooperativeNtsm, CreateValidatesGainsAndDelays) {
   CooperativeNtsmConfig c;
-  c.target_delay = 330 * kPeriod;
+  c.target_delay = 330 * kControlPeriod;
   EXPECT_TRUE(Follower::create(PhantomOmni(), c).has_value());
   c.neighbour_delay = -1;
   EXPECT_FALSE(Follower::create(PhantomOmni(), c).has_value());
   c.neighbour_delay = 0;
-  c.target_delay = 2000 * kPeriod;  // beyond the 1024-sample history
+  c.target_delay = 2000 * kControlPeriod;  // beyond the 1024-sample history
   EXPECT_FALSE(Follower::create(PhantomOmni(), c).has_value());
   c.target_delay = 0;
   c.delay_rate_bound = -0.5;
   EXPECT_FALSE(Follower::create(PhantomOmni(), c).has_value());
   LeaderNtsmConfig l;
-  l.nominal_delay = 300 * kPeriod;
+  l.nominal_delay = 300 * kControlPeriod;
   EXPECT_TRUE(LeaderNtsm<PhantomOmni>::create(PhantomOmni(), l).has_value());
   l.beta = -1.0;
   EXPECT_FALSE(LeaderNtsm<PhantomOmni>::create(PhantomOmni(), l).has_value());
@@ -185,7 +186,7 @@ TEST(SmmsCooperativeNtsm, LeaderTracksTheDelayedTargetUnderUncertainty) {
   LeaderNtsmConfig c;
   c.kappa.kappa0 = 13.0;
   c.switching.kind = SwitchingKind::kSaturation;
-  c.nominal_delay = 300 * kPeriod;
+  c.nominal_delay = 300 * kControlPeriod;
   c.delay_rate_bound = 0.0;  // constant delay: the printed (7.28) is exact
   c.theta_max = 0.05;        // as in the follower test below
   LeaderNtsm<model::ScaledArm<PhantomOmni>> leader(
@@ -196,7 +197,7 @@ TEST(SmmsCooperativeNtsm, LeaderTracksTheDelayedTargetUnderUncertainty) {
   double initial = 0.0;
   for (int n = 0; n < 8000; ++n) {
     LeaderNtsm<model::ScaledArm<PhantomOmni>>::Input in;
-    in.now = n * kPeriod;
+    in.now = n * kControlPeriod;
     in.q = plant.q;
     in.qd = plant.qd;
     in.target = delayed(traj, in.now, c.nominal_delay, 1.0);
@@ -209,7 +210,7 @@ TEST(SmmsCooperativeNtsm, LeaderTracksTheDelayedTargetUnderUncertainty) {
     if (n >= 5000) {
       late = std::max(late, out.e.cwiseAbs().maxCoeff());
     }
-    plant.advance(out.tau, Vec6::Zero(), to_seconds(kPeriod));
+    plant.advance(out.tau, Vec6::Zero(), to_seconds(kControlPeriod));
   }
   EXPECT_LT(late, 0.025);
   EXPECT_LT(late, 0.5 * initial);
@@ -228,7 +229,8 @@ TEST(SmmsCooperativeNtsm, FollowerTracksNeighbourAndTargetWithTheLoadWrench) {
   // the switching gain W M^M+ Theta_hat Phi into the thousands and the 1 kHz loop into
   // chattering at the torque limits (seen here without the cap: Theta_hat ~ 26 after 8 s).
   const test::JointTrajectory traj;
-  for (const auto& [scale, delay] : {std::pair{1.0, TimeNs{0}}, std::pair{0.8, 30 * kPeriod}}) {
+  for (const auto& [scale, delay] :
+       {std::pair{1.0, TimeNs{0}}, std::pair{0.8, 30 * kControlPeriod}}) {
     CooperativeNtsmConfig c;
     c.kappa.kappa0 = 13.0;
     c.switching.kind = SwitchingKind::kSaturation;
@@ -246,7 +248,7 @@ TEST(SmmsCooperativeNtsm, FollowerTracksNeighbourAndTargetWithTheLoadWrench) {
     int saturated = 0;
     for (int n = 0; n < 8000; ++n) {
       CooperativeNtsm<model::ScaledArm<PhantomOmni>>::Input in;
-      in.now = n * kPeriod;
+      in.now = n * kControlPeriod;
       in.q = plant.q;
       in.qd = plant.qd;
       in.neighbours[0] = delayed(traj, in.now, c.neighbour_delay, 1.0);
@@ -260,7 +262,8 @@ TEST(SmmsCooperativeNtsm, FollowerTracksNeighbourAndTargetWithTheLoadWrench) {
         late = std::max(late, out.e.cwiseAbs().maxCoeff());
         EXPECT_DOUBLE_EQ(out.weight, 2.0);
       }
-      plant.advance(out.tau, -load, to_seconds(kPeriod));  // the object pushes back: -h_i (7.2)
+      plant.advance(out.tau, -load,
+                    to_seconds(kControlPeriod));  // the object pushes back: -h_i (7.2)
     }
     EXPECT_LT(late, scale == 1.0 ? 1e-3 : 0.025) << scale;
     EXPECT_EQ(saturated, 0) << scale;  // the load and the law fit the Table 3.4 limits

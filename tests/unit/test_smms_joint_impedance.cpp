@@ -6,6 +6,8 @@
 #include "firmware/math/pseudo_inverse.hpp"
 #include "firmware/model/phantom_omni.hpp"
 
+#include "tests/support/law_fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,7 +18,7 @@ namespace {
 
 using model::PhantomOmni;
 using Impedance = JointImpedance<PhantomOmni>;
-constexpr TimeNs kPeriod = 1'000'000;
+using test::kControlPeriod;
 
 Impedance::Config thesis_config() {
   Impedance::Config c;
@@ -46,7 +48,7 @@ TEST(SmmsJointImpedance, FollowsTheDesiredJointsAtTheRateGain) {
   in.q_d = Vec3(0.0, 0.6, -1.1);
   Impedance::Output out;
   for (int n = 0; n <= 100; ++n) {
-    in.now = n * kPeriod;
+    in.now = n * kControlPeriod;
     out = imp->step(in);
   }
   const Vec3 rates(15.0, 15.0, 21.0);
@@ -68,7 +70,7 @@ TEST(SmmsJointImpedance, WrenchDeflectsTheReference) {
   in.h_hat << 0.0, 0.0, -0.05, 0.01, 0.0, 0.0;
   Impedance::Output out;
   for (int n = 0; n <= 2000; ++n) {
-    in.now = n * kPeriod;
+    in.now = n * kControlPeriod;
     out = imp->step(in);
   }
   const Vec3 residual = Vec3(15.0, 15.0, 21.0).asDiagonal() * (out.q_r - in.q_d) -
@@ -101,14 +103,14 @@ TEST(SmmsJointImpedance, TaskReferenceIsConsistentWithTheJointReference) {
   };
   PerArm<Impedance::Output, 3> o{};
   for (int n = 0; n <= 1502; ++n) {
-    const Impedance::Output out = imp->step(input_at(n * kPeriod));
+    const Impedance::Output out = imp->step(input_at(n * kControlPeriod));
     if (n >= 1500) {
       o[static_cast<std::size_t>(n - 1500)] = out;
     }
   }
   const PhantomOmni omni;
   EXPECT_LT((o[1].reference.pose - omni.forward_kinematics(o[1].q_r).stacked()).norm(), 1e-15);
-  const double dt = to_seconds(kPeriod);
+  const double dt = to_seconds(kControlPeriod);
   const Vec3 p_rate = (o[2].reference.position() - o[0].reference.position()) / (2.0 * dt);
   EXPECT_LT((o[1].reference.twist.head<3>() - p_rate).norm(), 1e-5);
   const Vec6 accel_fd = (o[2].reference.twist - o[0].reference.twist) / (2.0 * dt);
@@ -122,12 +124,12 @@ TEST(SmmsJointImpedance, NonFiniteInputIsRejectedAndTheReferenceStaysFinite) {
   Impedance::Input in;
   in.q_d = Vec3(0.0, 0.6, -1.1);
   imp->step(in);
-  in.now = kPeriod;
+  in.now = kControlPeriod;
   in.h_hat(2) = std::numeric_limits<double>::quiet_NaN();
   const Impedance::Output out = imp->step(in);
   EXPECT_EQ(out.status, StepStatus::kRejectedNonFinite);
   EXPECT_TRUE(out.q_r.allFinite() && out.reference.finite());
-  in.now = 2 * kPeriod;
+  in.now = 2 * kControlPeriod;
   in.h_hat.setZero();
   in.qd_d(0) = -std::numeric_limits<double>::infinity();
   EXPECT_EQ(imp->step(in).status, StepStatus::kRejectedNonFinite);

@@ -4,6 +4,7 @@
 #include "firmware/control/smms/master_ntsm.hpp"
 
 #include "firmware/model/model_uncertainty.hpp"
+#include "tests/support/law_fixtures.hpp"
 #include "tests/support/omni_plant.hpp"
 
 #include <gtest/gtest.h>
@@ -19,7 +20,7 @@ namespace antsm::control::smms {
 namespace {
 
 using model::PhantomOmni;
-constexpr TimeNs kPeriod = 1'000'000;
+using test::kControlPeriod;
 
 MasterNtsmConfig thesis_gains() {
   MasterNtsmConfig c;     // alpha = 7/5, beta = 1
@@ -120,7 +121,7 @@ TEST(SmmsMasterNtsm, AdaptiveLaw712) {
   in.reference = test::omni_motion(Vec3(0.02, 0.68, -1.18), Vec3::Zero(), Vec3::Zero());
   law.step(in);
   EXPECT_DOUBLE_EQ(law.theta_hat(), 0.0);  // the first step sets the clock
-  in.now = 2 * kPeriod;
+  in.now = 2 * kControlPeriod;
   const MasterNtsm<PhantomOmni>::Output second = law.step(in);
   double weighted = 0.0;
   for (int k = 0; k < 6; ++k) {
@@ -161,7 +162,7 @@ double late_pose_error(const model::ScaledArm<PhantomOmni>& nominal, const Maste
   worst_torque_ratio = 0.0;
   for (int n = 0; n < 6000; ++n) {
     MasterNtsm<model::ScaledArm<PhantomOmni>>::Input in;
-    in.now = n * kPeriod;
+    in.now = n * kControlPeriod;
     in.q = plant.q;
     in.qd = plant.qd;
     in.h_h = h_h;
@@ -173,7 +174,7 @@ double late_pose_error(const model::ScaledArm<PhantomOmni>& nominal, const Maste
     if (n >= 4000) {
       late = std::max(late, out.e.cwiseAbs().maxCoeff());
     }
-    plant.advance(out.tau, h_h, to_seconds(kPeriod));
+    plant.advance(out.tau, h_h, to_seconds(kControlPeriod));
   }
   return late;
 }

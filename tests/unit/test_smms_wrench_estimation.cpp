@@ -3,6 +3,8 @@
 // a persistently exciting motion, and the prediction at the master's state.
 #include "firmware/control/smms/wrench_estimation.hpp"
 
+#include "tests/support/law_fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -13,7 +15,7 @@
 namespace antsm::control::smms {
 namespace {
 
-constexpr TimeNs kPeriod = 1'000'000;
+using test::kControlPeriod;
 
 TaskMotion leader_at(double t) {
   const Vec3 n = Vec3(0.3, -0.4, 0.87).normalized();
@@ -56,7 +58,7 @@ TEST(SmmsWrenchEstimation, EstimatorConvergesAndPredictorRecoversTheWrench) {
   ASSERT_TRUE(est.has_value());
   const WrenchParameters truth = environment();
   for (int n = 0; n <= 20000; ++n) {
-    const TimeNs now = n * kPeriod;
+    const TimeNs now = n * kControlPeriod;
     const TaskMotion x = leader_at(to_seconds(now));
     const WrenchRegressorState s = wrench_regressor_state(x);
     const Vec6 h0 = teleop::axis_force<6>(truth, teleop::axis_regressor<6>(s.coordinates, s.rate));
@@ -71,13 +73,13 @@ TEST(SmmsWrenchEstimation, EstimatorConvergesAndPredictorRecoversTheWrench) {
   // The master receives the packet and predicts at its own state (7.7): at the leader's state
   // it recovers the leader's wrench; elsewhere it evaluates the same environment there.
   WrenchPredictor predictor;
-  const TimeNs sent = 20000 * kPeriod;
+  const TimeNs sent = 20000 * kControlPeriod;
   const TaskMotion leader = leader_at(to_seconds(sent));
   ASSERT_TRUE(predictor.receive(wrench_packet(*est, sent, leader)));
   const TaskMotion master = leader_at(3.0);
-  const WrenchPrediction p = predict_wrench(predictor, sent + 300 * kPeriod, master);
+  const WrenchPrediction p = predict_wrench(predictor, sent + 300 * kControlPeriod, master);
   ASSERT_TRUE(p.valid);
-  EXPECT_EQ(p.age, 300 * kPeriod);
+  EXPECT_EQ(p.age, 300 * kControlPeriod);
   const WrenchRegressorState ms = wrench_regressor_state(master);
   const Vec6 truth_at_master =
       teleop::axis_force<6>(truth, teleop::axis_regressor<6>(ms.coordinates, ms.rate));
@@ -91,14 +93,14 @@ TEST(SmmsWrenchEstimation, NonFiniteMeasurementIsRejected) {
   Vec6 h0 = Vec6::Ones();
   estimate_wrench(*est, 0, leader_at(0.0), h0);
   h0(3) = std::numeric_limits<double>::quiet_NaN();
-  const WrenchEstimate e = estimate_wrench(*est, kPeriod, leader_at(0.001), h0);
+  const WrenchEstimate e = estimate_wrench(*est, kControlPeriod, leader_at(0.001), h0);
   EXPECT_EQ(e.status, StepStatus::kRejectedNonFinite);
   EXPECT_TRUE(est->theta().allFinite());
   WrenchPredictor predictor;
   WrenchPacket bad = wrench_packet(*est, 0, leader_at(0.0));
   bad.theta(1, 1) = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(predictor.receive(bad));
-  EXPECT_FALSE(predict_wrench(predictor, kPeriod, leader_at(0.0)).valid);
+  EXPECT_FALSE(predict_wrench(predictor, kControlPeriod, leader_at(0.0)).valid);
 }
 
 }  // namespace

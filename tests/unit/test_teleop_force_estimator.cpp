@@ -3,6 +3,7 @@
 // law integrated finely, and convergence on a synthetic contact.
 #include "firmware/control/teleop/force_estimator.hpp"
 
+#include "tests/support/law_fixtures.hpp"
 #include "tests/support/numeric.hpp"
 
 #include <gtest/gtest.h>
@@ -17,7 +18,7 @@
 namespace antsm::control::teleop {
 namespace {
 
-constexpr TimeNs kPeriod = 1'000'000;  // 1 kHz
+using test::kControlPeriod;
 
 ForceEstimator<3> make(const ForceEstimatorConfig& c,
                        const AxisParameters<3>& theta0 = AxisParameters<3>::Zero()) {
@@ -103,7 +104,7 @@ TEST(TeleopForceEstimator, StaticContactResidualFollowsTheClosedForm) {
   const Vec3 f(0.025, 0.040, 0.030);  // §6.3
   ForceEstimate<3> out;
   for (int n = 0; n <= 2000; ++n) {
-    out = est.step(n * kPeriod, x, Vec3::Zero(), f);
+    out = est.step(n * kControlPeriod, x, Vec3::Zero(), f);
   }
   const double t = 2.0;
   for (int k = 0; k < 3; ++k) {
@@ -161,8 +162,8 @@ TEST(TeleopForceEstimator, ConvergesToTheContinuousLawAtFirstOrder) {
     }
     return Vec3(est.theta().row(0).transpose());
   };
-  const double e1 = (sampled(kPeriod) - reference).norm();
-  const double e2 = (sampled(kPeriod / 2) - reference).norm();
+  const double e1 = (sampled(kControlPeriod) - reference).norm();
+  const double e2 = (sampled(kControlPeriod / 2) - reference).norm();
   EXPECT_GT(e1, 1e-9);             // the comparison is not vacuous
   EXPECT_LT(e1, 0.05);             // O(dt): small against |theta| ~ 30
   EXPECT_NEAR(e1 / e2, 2.0, 0.3);  // first order in the period
@@ -187,7 +188,7 @@ TEST(TeleopForceEstimator, ConvergesToTheTrueParametersOnASyntheticContact) {
   std::normal_distribution<double> noise(0.0, sigma);
   std::array<Mat3, 3> info;
   info.fill(Mat3::Identity() / c.h0);
-  const double dt = to_seconds(kPeriod);
+  const double dt = to_seconds(kControlPeriod);
   const Vec3 w(1.3, 2.1, 3.4);
   for (int n = 0; n <= 5000; ++n) {
     const double t = n * dt;
@@ -196,7 +197,7 @@ TEST(TeleopForceEstimator, ConvergesToTheTrueParametersOnASyntheticContact) {
     const Vec3 x = rest + 0.03 * s;
     const Vec3 v = 0.03 * w.cwiseProduct(co);
     const Vec3 f = env.force(x, v) + Vec3(noise(rng), noise(rng), noise(rng));
-    est.step(n * kPeriod, x, v, f);
+    est.step(n * kControlPeriod, x, v, f);
     if (n > 0) {  // the first call only sets the clock
       const AxisRegressor<3> phi = axis_regressor<3>(x, v);
       for (int a = 0; a < 3; ++a) {
@@ -227,11 +228,11 @@ TEST(TeleopForceEstimator, ForgettingFollowsAStiffnessChange) {
     c.trace_max = 1e7;  // far above what this excitation leaves in H
     ForceEstimator<3> est = make(c);
     for (int n = 0; n <= 6000; ++n) {
-      const double t = to_seconds(n * kPeriod);
+      const double t = to_seconds(n * kControlPeriod);
       const double x = 0.02 * std::sin(3.0 * t);
       const double v = 0.06 * std::cos(3.0 * t);
       const double k = t < 3.0 ? 50.0 : 100.0;
-      est.step(n * kPeriod, Vec3(x, 0, 0), Vec3(v, 0, 0), Vec3(k * x + 0.2 * v, 0, 0));
+      est.step(n * kControlPeriod, Vec3(x, 0, 0), Vec3(v, 0, 0), Vec3(k * x + 0.2 * v, 0, 0));
     }
     return est.theta()(0, 1);
   };
@@ -242,17 +243,17 @@ TEST(TeleopForceEstimator, ForgettingFollowsAStiffnessChange) {
 TEST(TeleopForceEstimator, NonFiniteMeasurementIsRejectedAndChangesNothing) {
   ForceEstimator<3> est = make(ForceEstimatorConfig{});
   est.step(0, Vec3(0.1, 0.1, 0.1), Vec3::Zero(), Vec3(1, 1, 1));
-  est.step(kPeriod, Vec3(0.1, 0.1, 0.1), Vec3::Zero(), Vec3(1, 1, 1));
+  est.step(kControlPeriod, Vec3(0.1, 0.1, 0.1), Vec3::Zero(), Vec3(1, 1, 1));
   const AxisParameters<3> before = est.theta();
   const Mat3 h_before = est.gain_matrix(1);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const ForceEstimate<3> out =
-      est.step(2 * kPeriod, Vec3(0.1, nan, 0.1), Vec3::Zero(), Vec3(1, 1, 1));
+      est.step(2 * kControlPeriod, Vec3(0.1, nan, 0.1), Vec3::Zero(), Vec3(1, 1, 1));
   EXPECT_EQ(out.status, StepStatus::kRejectedNonFinite);
   EXPECT_EQ(est.theta(), before);
   EXPECT_EQ(est.gain_matrix(1), h_before);
   EXPECT_TRUE(out.theta.allFinite());
-  const ForceEstimate<3> inf = est.step(3 * kPeriod, Vec3::Zero(), Vec3::Zero(),
+  const ForceEstimate<3> inf = est.step(3 * kControlPeriod, Vec3::Zero(), Vec3::Zero(),
                                         Vec3(std::numeric_limits<double>::infinity(), 0, 0));
   EXPECT_EQ(inf.status, StepStatus::kRejectedNonFinite);
   EXPECT_EQ(est.theta(), before);

@@ -5,6 +5,8 @@
 #include "firmware/control/teleop/force_estimator.hpp"
 #include "firmware/math/delay_line.hpp"
 
+#include "tests/support/law_fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,7 +15,7 @@
 namespace antsm::control::teleop {
 namespace {
 
-constexpr TimeNs kPeriod = 1'000'000;   // 1 kHz
+using test::kControlPeriod;
 constexpr TimeNs kDelay = 300'000'000;  // T2 = 0.3 s (§6.3)
 
 TEST(TeleopForcePredictor, NoPacketNoForce) {
@@ -99,7 +101,7 @@ TEST(TeleopForcePredictor, PredictionErrorVanishesForAStaticEnvironment) {
   ForcePredictor<3> master;
   Vec3 error = f;
   for (int n = 0; n <= 10'000; ++n) {
-    const TimeNs now = n * kPeriod;
+    const TimeNs now = n * kControlPeriod;
     const ForceEstimate<3> e = est->step(now, x_s, Vec3::Zero(), f);
     EnvironmentPacket<3> pkt{e.theta, x_s, Vec3::Zero(), now, true};
     channel.push(now, pkt);

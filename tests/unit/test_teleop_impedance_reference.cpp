@@ -2,6 +2,8 @@
 // mass-spring-damper, and its consistency (x_r_ddot of the output vs. finite differences).
 #include "firmware/control/teleop/impedance_reference.hpp"
 
+#include "tests/support/law_fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,7 @@
 namespace antsm::control::teleop {
 namespace {
 
-constexpr TimeNs kPeriod = 1'000'000;  // 1 kHz
+using test::kControlPeriod;
 
 // §6.3: M_r = diag(2, 2, 1.4), C_r = diag(1.5, 2, 1.5), g_r = (2.5, 2, 1.6), k_sc = 1.
 ImpedanceConfig<3> thesis_config() {
@@ -40,7 +42,7 @@ TEST(TeleopImpedanceReference, MassDamperStepResponse) {
   const Vec3 f_e(0.025, 0.040, 0.030);
   ImpedanceOutput<3> out;
   for (int n = 0; n <= 3000; ++n) {
-    out = r.step(n * kPeriod, f_h, f_e);
+    out = r.step(n * kControlPeriod, f_h, f_e);
   }
   const double t = 3.0;
   for (int k = 0; k < 3; ++k) {
@@ -68,7 +70,7 @@ TEST(TeleopImpedanceReference, SpringReadingSettlesAtTheStaticDeflection) {
   const Vec3 f_e(0.025, 0.040, 0.030);
   ImpedanceOutput<3> out;
   for (int n = 0; n <= 40'000; ++n) {
-    out = r.step(n * kPeriod, f_h, f_e);
+    out = r.step(n * kControlPeriod, f_h, f_e);
   }
   // Slowest mode: zeta = C / (2 sqrt(K M)), decay rate C/(2M) >= 0.375 /s: e^-15 after 40 s.
   const Vec3 expected = x0 + Vec3((f_h - f_e).cwiseQuotient(Vec3(2.5, 2.0, 1.6)));
@@ -92,10 +94,10 @@ TEST(TeleopImpedanceReference, AccelerationIsTheDerivativeOfTheVelocity) {
   Vec3 a_now = Vec3::Zero();
   double worst = 0.0;
   for (int n = 0; n <= 2000; ++n) {
-    const double t = to_seconds(n * kPeriod);
-    const ImpedanceOutput<3> out = r.step(n * kPeriod, f_h(t), Vec3::Zero());
+    const double t = to_seconds(n * kControlPeriod);
+    const ImpedanceOutput<3> out = r.step(n * kControlPeriod, f_h(t), Vec3::Zero());
     if (n >= 2) {
-      const Vec3 central = (out.reference.x_dot - v_prev) / (2.0 * to_seconds(kPeriod));
+      const Vec3 central = (out.reference.x_dot - v_prev) / (2.0 * to_seconds(kControlPeriod));
       worst = std::max(worst, (central - a_now).cwiseAbs().maxCoeff());
     }
     v_prev = v_now;
@@ -117,9 +119,9 @@ TEST(TeleopImpedanceReference, NonFiniteForceKeepsTheLastFiniteOne) {
   ImpedanceOutput<3> oa;
   ImpedanceOutput<3> ob;
   for (int n = 0; n <= 100; ++n) {
-    oa = a.step(n * kPeriod, f, Vec3::Zero());
+    oa = a.step(n * kControlPeriod, f, Vec3::Zero());
     const bool glitch = n >= 50 && n < 60;
-    ob = b.step(n * kPeriod, glitch ? bad : f, Vec3::Zero());
+    ob = b.step(n * kControlPeriod, glitch ? bad : f, Vec3::Zero());
     EXPECT_EQ(ob.status, glitch ? StepStatus::kRejectedNonFinite : StepStatus::kOk);
     EXPECT_TRUE(ob.reference.x.allFinite() && ob.reference.x_ddot.allFinite());
   }
@@ -138,7 +140,7 @@ TEST(TeleopImpedanceReference, LongGapIsIntegratedInSubsteps) {
   const ImpedanceOutput<3> o = once.step(2'000'000'000, f, Vec3::Zero());
   ImpedanceOutput<3> m;
   for (int n = 0; n <= 2000; ++n) {
-    m = many.step(n * kPeriod, f, Vec3::Zero());
+    m = many.step(n * kControlPeriod, f, Vec3::Zero());
   }
   EXPECT_LT((o.reference.x - m.reference.x).norm(), 1e-12);
 }

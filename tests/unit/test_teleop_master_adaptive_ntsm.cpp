@@ -10,6 +10,7 @@
 #include "firmware/model/model_uncertainty.hpp"
 #include "firmware/model/phantom_omni.hpp"
 
+#include "tests/support/law_fixtures.hpp"
 #include "tests/support/omni_plant.hpp"
 
 #include <gtest/gtest.h>
@@ -23,16 +24,11 @@ namespace {
 
 using model::PhantomOmni;
 using Nominal = model::ScaledArm<PhantomOmni>;
-constexpr TimeNs kPeriod = 1'000'000;  // 1 kHz
+using test::kControlPeriod;
 
 using test::OmniPlant;
 
-// ΔM = M/2 (§6.3): the controller knows half of the true dynamics.
-Nominal half_model() {
-  return Nominal(PhantomOmni(), {0.5, 0.5, 0.5});
-}
-
-MasterAdaptiveNtsmConfig thesis_gains() {
+MasterAdaptiveNtsmConfig master_thesis_gains() {
   MasterAdaptiveNtsmConfig c;  // alpha = 7/5, beta = 1
   c.kappa.kappa0 = 8.0;
   c.switching.kind = SwitchingKind::kSaturation;  // §6.3: saturation instead of sgn
@@ -96,7 +92,7 @@ TEST(TeleopMasterAntsm, OneStepEqualsTheTaskSpaceLaw612) {
 
 TEST(TeleopMasterAntsm, AdaptiveLawOfTheorem61) {
   // Theta_hat(t + dt) - Theta_hat(t) = dt alpha beta sum |s_k| |e_v,k|^(alpha-1) M^M+ Phi.
-  MasterAdaptiveNtsmConfig c = thesis_gains();
+  MasterAdaptiveNtsmConfig c = master_thesis_gains();
   MasterAdaptiveNtsm<PhantomOmni> law(PhantomOmni(), c);
   MasterInput<3> in;
   in.q = Vec3(0.0, 0.7, -1.2);
@@ -104,7 +100,7 @@ TEST(TeleopMasterAntsm, AdaptiveLawOfTheorem61) {
   in.reference.x = PhantomOmni().forward_kinematics(in.q).p + Vec3(0.01, 0.0, -0.01);
   const MasterOutput<3> first = law.step(in);
   EXPECT_DOUBLE_EQ(law.theta_hat(), 0.0);  // the first step sets the clock
-  in.now = 2 * kPeriod;
+  in.now = 2 * kControlPeriod;
   const MasterOutput<3> second = law.step(in);
   double weighted = 0.0;
   for (int k = 0; k < 3; ++k) {
@@ -118,7 +114,7 @@ TEST(TeleopMasterAntsm, AdaptiveLawOfTheorem61) {
 }
 
 TEST(TeleopMasterAntsm, FrozenEstimateAndCeiling) {
-  MasterAdaptiveNtsmConfig c = thesis_gains();
+  MasterAdaptiveNtsmConfig c = master_thesis_gains();
   c.theta_max = 1e-4;
   MasterAdaptiveNtsm<PhantomOmni> capped(PhantomOmni(), c);
   c.adapt = false;
@@ -130,7 +126,7 @@ TEST(TeleopMasterAntsm, FrozenEstimateAndCeiling) {
   in.reference.x = Vec3(0.1, 0.1, 0.0);  // far: fast adaptation
   double last = 0.0;
   for (int k = 0; k < 500; ++k) {
-    in.now = k * kPeriod;
+    in.now = k * kControlPeriod;
     capped.step(in);
     frozen.step(in);
     EXPECT_GE(capped.theta_hat(), last);  // Theta_hat_dot >= 0
@@ -141,7 +137,7 @@ TEST(TeleopMasterAntsm, FrozenEstimateAndCeiling) {
 }
 
 TEST(TeleopMasterAntsm, NonFiniteInputCommandsZeroTorque) {
-  MasterAdaptiveNtsm<PhantomOmni> law(PhantomOmni(), thesis_gains());
+  MasterAdaptiveNtsm<PhantomOmni> law(PhantomOmni(), master_thesis_gains());
   MasterInput<3> in;
   in.q = Vec3(0.0, 0.7, -1.2);
   in.f_h(1) = std::numeric_limits<double>::quiet_NaN();
@@ -165,9 +161,9 @@ TEST(TeleopMasterAntsm, TracksTheImpedanceReferenceUnderHalfModelUncertainty) {
   // sgn(s), halved by the halved model, and balances the unmodelled acceleration d (half the
   // gravity and Coriolis terms plus friction, below 3 m/s^2 here): ||s||_1 <= 2 Delta d /
   // kappa = 3.8 mm for Delta = 5 mm, kappa = 8, and |e_p| follows s.
-  MasterAdaptiveNtsmConfig c = thesis_gains();
+  MasterAdaptiveNtsmConfig c = master_thesis_gains();
   c.switching.delta = 0.005;
-  MasterAdaptiveNtsm<Nominal> law(half_model(), c);
+  MasterAdaptiveNtsm<Nominal> law(test::half_omni_model(), c);
   OmniPlant plant;
   plant.friction = true;
   plant.q = Vec3(0.0, 0.6, -1.5);
@@ -181,7 +177,7 @@ TEST(TeleopMasterAntsm, TracksTheImpedanceReferenceUnderHalfModelUncertainty) {
   double late_error = 0.0;
   double travel = 0.0;
   for (int n = 0; n < 8000; ++n) {
-    const TimeNs now = n * kPeriod;
+    const TimeNs now = n * kControlPeriod;
     const double t = to_seconds(now);
     const Vec3 f_h(0.03 * std::sin(t) + 0.1, 0.07, 0.04 * std::sin(t));
     MasterInput<3> in;
@@ -197,7 +193,7 @@ TEST(TeleopMasterAntsm, TracksTheImpedanceReferenceUnderHalfModelUncertainty) {
       late_error = std::max(late_error, out.e_p.cwiseAbs().maxCoeff());
     }
     travel = std::max(travel, (in.reference.x - ref->anchor()).norm());
-    plant.advance_force(out.tau, f_h, to_seconds(kPeriod));
+    plant.advance_force(out.tau, f_h, to_seconds(kControlPeriod));
   }
   EXPECT_GT(travel, 0.05);  // the reference really moved: 50 mm and more
   EXPECT_LT(late_error, 3.8e-3);
@@ -208,7 +204,7 @@ TEST(TeleopMasterAntsm, ExactModelStaysOnTheReference) {
   // With the exact model, no friction and the reference starting at the master, the closed
   // loop of (6.12) is x_m_ddot = x_r_ddot whenever e = 0: the error stays at zero up to the
   // zero-order hold of the torque over a period while x_r_ddot changes (dt^2 times the jerk).
-  MasterAdaptiveNtsmConfig c = thesis_gains();
+  MasterAdaptiveNtsmConfig c = master_thesis_gains();
   c.adapt = false;
   MasterAdaptiveNtsm<PhantomOmni> law(PhantomOmni(), c);
   OmniPlant plant;
@@ -219,7 +215,7 @@ TEST(TeleopMasterAntsm, ExactModelStaysOnTheReference) {
   ASSERT_TRUE(ref.has_value());
   double worst = 0.0;
   for (int n = 0; n < 2000; ++n) {
-    const TimeNs now = n * kPeriod;
+    const TimeNs now = n * kControlPeriod;
     const Vec3 f_h(0.02, -0.01, 0.01);
     MasterInput<3> in;
     in.now = now;
@@ -229,7 +225,7 @@ TEST(TeleopMasterAntsm, ExactModelStaysOnTheReference) {
     in.reference = ref->step(now, f_h, Vec3::Zero()).reference;
     const MasterOutput<3> out = law.step(in);
     worst = std::max(worst, out.e_p.cwiseAbs().maxCoeff());
-    plant.advance_force(out.tau, f_h, to_seconds(kPeriod));
+    plant.advance_force(out.tau, f_h, to_seconds(kControlPeriod));
   }
   EXPECT_LT(worst, 1e-5);
 }
@@ -243,11 +239,11 @@ Vec3 published_at_rest(MasterAdaptiveNtsm<Nominal>& law, const Vec3& q0) {
   in.reference.x = plant.position();
   MasterOutput<3> out;
   for (int n = 0; n < 3000; ++n) {
-    in.now = n * kPeriod;
+    in.now = n * kControlPeriod;
     in.q = plant.q;
     in.qd = plant.qd;
     out = law.step(in);
-    plant.advance_force(out.tau, Vec3::Zero(), to_seconds(kPeriod));
+    plant.advance_force(out.tau, Vec3::Zero(), to_seconds(kControlPeriod));
   }
   EXPECT_LT((plant.position() - in.reference.x).norm(), 5e-3);  // held near the reference
   return out.published.acceleration();
@@ -260,12 +256,12 @@ TEST(TeleopMasterAntsm, PublishesTheDifferentiatedAccelerationWhenAsked) {
   // an arm that does not move. The filtered derivative of the velocity stays near zero; on a
   // velocity ramp it follows the first-order filter of its time constant exactly.
   const Vec3 q0(0.2, 0.5, -0.9);
-  MasterAdaptiveNtsmConfig model_based = thesis_gains();
+  MasterAdaptiveNtsmConfig model_based = master_thesis_gains();
   model_based.switching.delta = 0.005;
   MasterAdaptiveNtsmConfig derived = model_based;
   derived.acceleration_filter_s = 0.02;
-  MasterAdaptiveNtsm<Nominal> a(half_model(), model_based);
-  MasterAdaptiveNtsm<Nominal> b(half_model(), derived);
+  MasterAdaptiveNtsm<Nominal> a(test::half_omni_model(), model_based);
+  MasterAdaptiveNtsm<Nominal> b(test::half_omni_model(), derived);
   const double model_bias = published_at_rest(a, q0).norm();
   const double derivative = published_at_rest(b, q0).norm();
   EXPECT_GT(model_bias, 1.0);               // 3.6 m/s^2 measured
@@ -276,12 +272,12 @@ TEST(TeleopMasterAntsm, PublishesTheDifferentiatedAccelerationWhenAsked) {
   in.reference.x = omni.forward_kinematics(q0).p;
   // Joint 1 turning at a rate that grows linearly: the derivative of the published task
   // velocity, filtered with tau = 0.02 s, against the same recurrence evaluated here.
-  MasterAdaptiveNtsm<Nominal> c(half_model(), derived);
+  MasterAdaptiveNtsm<Nominal> c(test::half_omni_model(), derived);
   Vec3 filtered = Vec3::Zero();
   Vec3 last_velocity = Vec3::Zero();
-  const double dt = to_seconds(kPeriod);
+  const double dt = to_seconds(kControlPeriod);
   for (int n = 0; n < 200; ++n) {
-    in.now = n * kPeriod;
+    in.now = n * kControlPeriod;
     in.qd = Vec3(0.5 * to_seconds(in.now), 0.0, 0.0);
     const MasterOutput<3> out = c.step(in);
     const Vec3 v = out.published.velocity();

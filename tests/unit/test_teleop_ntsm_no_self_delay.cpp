@@ -6,6 +6,8 @@
 #include "firmware/model/joint_dynamics.hpp"
 #include "firmware/model/phantom_omni.hpp"
 
+#include "tests/support/law_fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,15 +17,7 @@ namespace antsm::control::teleop {
 namespace {
 
 using model::PhantomOmni;
-constexpr TimeNs kPeriod = 1'000'000;
-
-AgentState master_state(const Vec3& x, const Vec3& v, const Vec3& a) {
-  AgentState s;
-  s.pose.head<3>() = x;
-  s.pose_rate.head<3>() = v;
-  s.pose_accel.head<3>() = a;
-  return s;
-}
+using test::kControlPeriod;
 
 TEST(TeleopNtsmNoSelfDelay, OneStepEqualsTheLaw337) {
   // u = C_x x_dot + g_x + M_x {-e_v^(2-a)/(a b) + x_m_ddot - (D + kappa) sat(s)} + f_e with the
@@ -46,7 +40,7 @@ TEST(TeleopNtsmNoSelfDelay, OneStepEqualsTheLaw337) {
   const Vec3 x_m = x + Vec3(0.003, 0.002, -0.004);
   const Vec3 v_m(0.01, -0.02, 0.0);
   const Vec3 a_m(0.2, 0.0, -0.1);
-  in.master = {1.0, master_state(x_m, v_m, a_m), -300'000'000, true};
+  in.master = {1.0, test::translation_state(x_m, v_m, a_m), -300'000'000, true};
   const NtsmNoSelfDelayOutput<3> out = law.step(in);
   ASSERT_EQ(out.status, StepStatus::kOk);
   const Vec3 e_p = x - x_m;
@@ -86,10 +80,11 @@ TEST(TeleopNtsmNoSelfDelay, ReachesAStaticMasterWithKnownDynamics) {
   const Vec3 target = omni.forward_kinematics(Vec3(0.3, 0.6, -0.9)).p;
   for (int n = 0; n < 5000; ++n) {
     SlaveInput<3> in;
-    in.now = n * kPeriod;
+    in.now = n * kControlPeriod;
     in.q = z.head<3>();
     in.qd = z.tail<3>();
-    in.master = {1.0, master_state(target, Vec3::Zero(), Vec3::Zero()), in.now - 300'000'000, true};
+    in.master = {1.0, test::translation_state(target, Vec3::Zero(), Vec3::Zero()),
+                 in.now - 300'000'000, true};
     const auto out = law.step(in);
     ASSERT_NE(out.status, StepStatus::kRejectedNonFinite);
     const Vec3 tau = out.tau;
@@ -100,9 +95,9 @@ TEST(TeleopNtsmNoSelfDelay, ReachesAStaticMasterWithKnownDynamics) {
               model::forward_dynamics(omni, Vec3(s.head<3>()), Vec3(s.tail<3>()), tau);
           return d;
         },
-        0.0, z, to_seconds(kPeriod));
+        0.0, z, to_seconds(kControlPeriod));
   }
-  const double floor = std::pow(8.0 * to_seconds(kPeriod), 1.4);
+  const double floor = std::pow(8.0 * to_seconds(kControlPeriod), 1.4);
   EXPECT_LT((omni.forward_kinematics(Vec3(z.head<3>())).p - target).cwiseAbs().maxCoeff(), floor);
 }
 
@@ -131,7 +126,8 @@ TEST(TeleopNtsmNoSelfDelay, TorqueIsClippedToTheDeviceLimits) {
   NtsmNoSelfDelay<PhantomOmni> law(PhantomOmni(), c);
   SlaveInput<3> in;
   in.q = Vec3(0.3, 0.6, -1.0);
-  in.master = {1.0, master_state(Vec3(0.0, 0.2, 0.1), Vec3::Zero(), Vec3::Zero()), 0, true};
+  in.master = {1.0, test::translation_state(Vec3(0.0, 0.2, 0.1), Vec3::Zero(), Vec3::Zero()), 0,
+               true};
   const auto out = law.step(in);
   EXPECT_EQ(out.status, StepStatus::kSaturated);
   EXPECT_TRUE(

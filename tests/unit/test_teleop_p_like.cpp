@@ -7,6 +7,8 @@
 #include "firmware/model/joint_dynamics.hpp"
 #include "firmware/model/phantom_omni.hpp"
 
+#include "tests/support/law_fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,7 +18,7 @@ namespace antsm::control::teleop {
 namespace {
 
 using model::PhantomOmni;
-constexpr TimeNs kPeriod = 1'000'000;
+using test::kControlPeriod;
 
 PLikeGains<3> gains(double kp, double kd) {
   PLikeGains<3> g;
@@ -103,11 +105,11 @@ TEST(TeleopPLike, DelayedBilateralLoopSynchronises) {
               model::forward_dynamics(omni, Vec3(s.head<3>()), Vec3(s.tail<3>()), tau);
           return d;
         },
-        0.0, z, to_seconds(kPeriod));
+        0.0, z, to_seconds(kControlPeriod));
   };
   const double initial = (zm.head<3>() - zs.head<3>()).norm();
   for (int n = 0; n < 10'000; ++n) {
-    const TimeNs now = n * kPeriod;
+    const TimeNs now = n * kControlPeriod;
     to_slave.push(now, zm.head<3>());
     to_master.push(now, zs.head<3>());
     PLikeInput<3> im;

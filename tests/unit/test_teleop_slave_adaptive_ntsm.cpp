@@ -10,6 +10,7 @@
 #include "firmware/model/model_uncertainty.hpp"
 #include "firmware/model/phantom_omni.hpp"
 
+#include "tests/support/law_fixtures.hpp"
 #include "tests/support/omni_plant.hpp"
 
 #include <gtest/gtest.h>
@@ -26,30 +27,18 @@ namespace {
 
 using model::PhantomOmni;
 using Nominal = model::ScaledArm<PhantomOmni>;
-constexpr TimeNs kPeriod = 1'000'000;          // 1 kHz
+using test::kControlPeriod;
 constexpr TimeNs kNominalDelay = 300'000'000;  // T_bar = 0.3 s (§6.3)
 
 using test::OmniPlant;
 
-Nominal half_model() {
-  return Nominal(PhantomOmni(), {0.5, 0.5, 0.5});
-}
-
-SlaveAdaptiveNtsmConfig thesis_gains() {
+SlaveAdaptiveNtsmConfig slave_thesis_gains() {
   SlaveAdaptiveNtsmConfig c;  // alpha = 7/5, beta = 1
   c.kappa.kappa0 = 8.0;
   c.switching.kind = SwitchingKind::kSaturation;
   c.switching.delta = 0.08;
   c.nominal_delay = kNominalDelay;
   return c;
-}
-
-AgentState master_state(const Vec3& x, const Vec3& v, const Vec3& a) {
-  AgentState s;
-  s.pose.head<3>() = x;
-  s.pose_rate.head<3>() = v;
-  s.pose_accel.head<3>() = a;
-  return s;
 }
 
 // One step after a prescribed own motion q(t) = q0 + A sin(w t), checked term by term.
@@ -83,10 +72,11 @@ void expect_one_step_equals_618(double delay_rate_bound) {
   SlaveOutput<3> out;
   const int steps = 400;
   for (int n = 0; n <= steps; ++n) {
-    in.now = n * kPeriod;
+    in.now = n * kControlPeriod;
     in.q = q_at(to_seconds(in.now));
     in.qd = qd_at(to_seconds(in.now));
-    in.master = {0.5, master_state(x_m, v_m, a_m), in.now - 301'000'000, true};  // weight ignored
+    in.master = {0.5, test::translation_state(x_m, v_m, a_m), in.now - 301'000'000,
+                 true};  // weight ignored
     out = law.step(in);
   }
   ASSERT_EQ(out.status, StepStatus::kOk);
@@ -143,7 +133,7 @@ TEST(TeleopSlaveAntsm, OneStepEqualsTheLaw618WithThePrintedBounds) {
 }
 
 TEST(TeleopSlaveAntsm, WaitsWithGravityHoldUntilTheMasterIsHeard) {
-  SlaveAdaptiveNtsm<PhantomOmni> law(PhantomOmni(), thesis_gains());
+  SlaveAdaptiveNtsm<PhantomOmni> law(PhantomOmni(), slave_thesis_gains());
   SlaveInput<3> in;
   in.q = Vec3(0.3, 0.6, -1.0);
   in.f_e = Vec3(0.1, 0.0, 0.0);
@@ -154,10 +144,11 @@ TEST(TeleopSlaveAntsm, WaitsWithGravityHoldUntilTheMasterIsHeard) {
 }
 
 TEST(TeleopSlaveAntsm, NonFiniteInputCommandsZeroTorque) {
-  SlaveAdaptiveNtsm<PhantomOmni> law(PhantomOmni(), thesis_gains());
+  SlaveAdaptiveNtsm<PhantomOmni> law(PhantomOmni(), slave_thesis_gains());
   SlaveInput<3> in;
   in.q = Vec3(0.3, 0.6, -1.0);
-  in.master = {1.0, master_state(Vec3(0.1, 0.1, 0.0), Vec3::Zero(), Vec3::Zero()), 0, true};
+  in.master = {1.0, test::translation_state(Vec3(0.1, 0.1, 0.0), Vec3::Zero(), Vec3::Zero()), 0,
+               true};
   in.master.state.pose_accel(2) = std::numeric_limits<double>::quiet_NaN();
   SlaveOutput<3> out = law.step(in);
   EXPECT_EQ(out.status, StepStatus::kRejectedNonFinite);
@@ -170,12 +161,13 @@ TEST(TeleopSlaveAntsm, NonFiniteInputCommandsZeroTorque) {
 }
 
 TEST(TeleopSlaveAntsm, TorqueIsClippedToTheDeviceLimits) {
-  SlaveAdaptiveNtsmConfig c = thesis_gains();
+  SlaveAdaptiveNtsmConfig c = slave_thesis_gains();
   c.kappa.kappa0 = 1e3;
   SlaveAdaptiveNtsm<PhantomOmni> law(PhantomOmni(), c);
   SlaveInput<3> in;
   in.q = Vec3(0.3, 0.6, -1.0);
-  in.master = {1.0, master_state(Vec3(0.0, 0.2, 0.1), Vec3::Zero(), Vec3::Zero()), 0, true};
+  in.master = {1.0, test::translation_state(Vec3(0.0, 0.2, 0.1), Vec3::Zero(), Vec3::Zero()), 0,
+               true};
   const SlaveOutput<3> out = law.step(in);
   EXPECT_EQ(out.status, StepStatus::kSaturated);
   EXPECT_TRUE(
@@ -208,9 +200,9 @@ LoopResult run_slave(Law& law, const Trajectory& master, const Vec3& q0, double 
   const Vec3 f_e(0.025, 0.040, 0.030);
   const Vec3 limit = PhantomOmni::limits().torque_max;
   LoopResult r;
-  const auto steps = static_cast<int>(seconds / to_seconds(kPeriod));
+  const auto steps = static_cast<int>(seconds / to_seconds(kControlPeriod));
   for (int n = 0; n < steps; ++n) {
-    const TimeNs now = n * kPeriod;
+    const TimeNs now = n * kControlPeriod;
     const double t = to_seconds(now);
     const double sent = t - (nominal_delay_s + 0.002 * std::sin(std::numbers::pi * t));
     SlaveInput<3> in;
@@ -219,7 +211,7 @@ LoopResult run_slave(Law& law, const Trajectory& master, const Vec3& q0, double 
     in.qd = plant.qd;
     in.f_e = f_e;
     if (sent >= 0.0) {
-      in.master = {1.0, master_state(master.x(sent), master.v(sent), master.a(sent)),
+      in.master = {1.0, test::translation_state(master.x(sent), master.v(sent), master.a(sent)),
                    static_cast<TimeNs>(sent * 1e9), true};
     }
     const auto out = law.step(in);
@@ -229,7 +221,7 @@ LoopResult run_slave(Law& law, const Trajectory& master, const Vec3& q0, double 
     if (t > seconds - window) {
       r.late_error = std::max(r.late_error, (plant.position() - master.x(t)).cwiseAbs().maxCoeff());
     }
-    plant.advance_force(out.tau, -f_e, to_seconds(kPeriod));
+    plant.advance_force(out.tau, -f_e, to_seconds(kControlPeriod));
   }
   return r;
 }
@@ -256,7 +248,7 @@ TEST(TeleopSlaveAntsm, StaticMasterLeavesTheSelfDelayLimitCycle) {
   // that cycle within 10 % (discrete switching and the ±2 ms delay jitter).
   const double c = normalised_limit_cycle(1.4);
   const double predicted = c * std::pow(0.3, 3.5);
-  SlaveAdaptiveNtsmConfig g = thesis_gains();
+  SlaveAdaptiveNtsmConfig g = slave_thesis_gains();
   g.switching.delta = 0.005;
   SlaveAdaptiveNtsm<PhantomOmni> law(PhantomOmni(), g);
   const Trajectory still{PhantomOmni().forward_kinematics(Vec3(0.55, 0.45, -0.65)).p, Vec3::Zero(),
@@ -272,10 +264,10 @@ TEST(TeleopSlaveAntsm, ReachesAStaticMasterUnderUncertaintyFrictionAndContact) {
   // cycle is 0.26 * 0.05^3.5 = 7 um: the slave starts 20-30 mm away (q_s(0) of §6.3), knows
   // half its dynamics, fights friction and the contact force it compensates. The error band
   // is the boundary layer's, 2 Delta d / kappa = 3.8 mm (d < 3 m/s^2, as for the master).
-  SlaveAdaptiveNtsmConfig g = thesis_gains();
+  SlaveAdaptiveNtsmConfig g = slave_thesis_gains();
   g.switching.delta = 0.005;
   g.nominal_delay = 50'000'000;
-  SlaveAdaptiveNtsm<Nominal> law(half_model(), g);
+  SlaveAdaptiveNtsm<Nominal> law(test::half_omni_model(), g);
   const Trajectory still{PhantomOmni().forward_kinematics(Vec3(0.55, 0.45, -0.65)).p, Vec3::Zero(),
                          0.0};
   const LoopResult r = run_slave(law, still, Vec3(0.7, 0.6, -0.5), 8.0, 0.05, true);
@@ -292,13 +284,13 @@ TEST(TeleopSlaveAntsm, MixedFeedbackRemovesThePhaseShiftOfTheBaseline) {
   const Vec3 q0(0.3, 0.6, -1.5);  // folded: the 20 mm circle stays well inside the reach
   const Trajectory moving{PhantomOmni().forward_kinematics(q0).p, Vec3(0.02, 0.0, 0.02),
                           std::numbers::pi / 2.0};
-  SlaveAdaptiveNtsmConfig g = thesis_gains();
+  SlaveAdaptiveNtsmConfig g = slave_thesis_gains();
   g.switching.delta = 0.005;
-  SlaveAdaptiveNtsm<Nominal> mixed(half_model(), g);
+  SlaveAdaptiveNtsm<Nominal> mixed(test::half_omni_model(), g);
   NtsmNoSelfDelayConfig bc;
   bc.kappa.kappa0 = 8.0;
   bc.switching = g.switching;
-  NtsmNoSelfDelay<Nominal> baseline(half_model(), bc);
+  NtsmNoSelfDelay<Nominal> baseline(test::half_omni_model(), bc);
   const LoopResult a = run_slave(mixed, moving, q0, 10.0, 0.3, true);
   const LoopResult b = run_slave(baseline, moving, q0, 10.0, 0.3, true);
   EXPECT_TRUE(a.torque_within_limits);
@@ -313,8 +305,8 @@ TEST(TeleopSlaveAntsm, FeedbackWithoutSelfDelayUsesTheCurrentPosition) {
   // The slave moves along joint 1 for more than T_bar; the two feedback types then differ by
   // x_s(t) - x_s(t - T_bar), which the test computes from the forward kinematics.
   const PhantomOmni omni;
-  SlaveAdaptiveNtsmConfig mixed_cfg = thesis_gains();
-  SlaveAdaptiveNtsmConfig plain_cfg = thesis_gains();
+  SlaveAdaptiveNtsmConfig mixed_cfg = slave_thesis_gains();
+  SlaveAdaptiveNtsmConfig plain_cfg = slave_thesis_gains();
   plain_cfg.feedback = FeedbackType::kNoSelfDelay;
   SlaveAdaptiveNtsm<PhantomOmni> mixed(omni, mixed_cfg);
   SlaveAdaptiveNtsm<PhantomOmni> plain(omni, plain_cfg);
@@ -325,14 +317,14 @@ TEST(TeleopSlaveAntsm, FeedbackWithoutSelfDelayUsesTheCurrentPosition) {
   const int steps = 500;  // 0.5 s > T_bar = 0.3 s
   for (int n = 0; n <= steps; ++n) {
     SlaveInput<3> in;
-    in.now = n * kPeriod;
+    in.now = n * kControlPeriod;
     in.q = q_at(to_seconds(in.now));
     in.qd = Vec3(0.2, 0.0, 0.0);
-    in.master = {1.0, master_state(x_m, Vec3::Zero(), Vec3::Zero()), in.now, true};
+    in.master = {1.0, test::translation_state(x_m, Vec3::Zero(), Vec3::Zero()), in.now, true};
     om = mixed.step(in);
     op = plain.step(in);
   }
-  const double t = to_seconds(steps * kPeriod);
+  const double t = to_seconds(steps * kControlPeriod);
   const Vec3 now_p = omni.forward_kinematics(q_at(t)).p;
   const Vec3 past_p = omni.forward_kinematics(q_at(t - 0.3)).p;
   EXPECT_LT((op.e_p - (now_p - x_m)).norm(), 1e-12);

@@ -9,11 +9,11 @@
 #include "firmware/control/joint_pd.hpp"
 #include "firmware/control/ntsm.hpp"
 #include "firmware/node/roles/law_output.hpp"
+#include "sil/common/time.hpp"
 #include "sil/kinds/sliding_gains.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/leader.hpp"
 
-#include <cmath>
 #include <variant>
 
 namespace antsm::sil {
@@ -58,8 +58,6 @@ class AnyConsensusLaw {
   using Variant = std::variant<JointPdLaw<A>, control::ConsensusPd<A>, control::Ntsm<A, 7>,
                                control::Ntsm<A, 3>, control::AdaptiveNtsm<A, 3>>;
 
-  static TimeNs ns(double s) { return static_cast<TimeNs>(std::llround(s * 1e9)); }
-
   static Variant make(const ControllerSpec& c, const LeaderTrajectory& leader) {
     const A nominal{};
     switch (c.kind) {
@@ -81,7 +79,7 @@ class AnyConsensusLaw {
       case ControllerKind::kNtsm: {
         auto n = sliding_gains<control::NtsmConfig>(c.alpha_h, c.beta, c.gain, c.switching);
         n.feedback = c.feedback;
-        n.nominal_delay = ns(c.nominal_delay_s);
+        n.nominal_delay = to_ns(c.nominal_delay_s);
         n.velocity_error_bound = c.velocity_error_bound;
         if (c.task_dim == 7) {
           return Variant(std::in_place_type<control::Ntsm<A, 7>>, nominal, n);
@@ -92,7 +90,7 @@ class AnyConsensusLaw {
         break;
     }
     auto n = sliding_gains<control::AdaptiveNtsmConfig>(c.alpha_h, c.beta, c.gain, c.switching);
-    n.nominal_delay = ns(c.nominal_delay_s);
+    n.nominal_delay = to_ns(c.nominal_delay_s);
     n.theta0 = c.theta0;
     n.theta_max = c.theta_max;
     return Variant(std::in_place_type<control::AdaptiveNtsm<A, 3>>, nominal, n);

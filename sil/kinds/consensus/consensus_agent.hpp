@@ -6,6 +6,7 @@
 #pragma once
 
 #include "firmware/node/roles/consensus_role.hpp"
+#include "sil/common/time.hpp"
 #include "sil/kinds/consensus/any_law.hpp"
 #include "sil/sim/sim_arm.hpp"
 
@@ -175,7 +176,7 @@ class ConsensusAgent final : public ConsensusAgentBase {
     }
     if (!c.energy.damping.empty()) {
       estimation::EnergyIndexConfig<kDof> ei;
-      ei.window = static_cast<TimeNs>(std::llround(c.energy.window_s * 1e9));
+      ei.window = to_ns(c.energy.window_s);
       for (int k = 0; k < kDof; ++k) {
         ei.damping(k) = c.energy.damping[static_cast<std::size_t>(k)];
       }
@@ -188,7 +189,7 @@ class ConsensusAgent final : public ConsensusAgentBase {
         (who.empty() || std::find(who.begin(), who.end(), arm.name) != who.end())) {
       control::SelectionConfig sel;
       sel.desired_index = c.selection.desired_index;
-      sel.period = static_cast<TimeNs>(std::llround(c.energy.window_s * 1e9));
+      sel.period = to_ns(c.energy.window_s);
       sel.full_weight_at_threshold = c.selection.full_weight_at_threshold;
       r.selection = sel;
     }

@@ -12,14 +12,6 @@
 
 namespace antsm::sil {
 
-namespace {
-
-double orientation_error(const Quatd& xi, const Quatd& xi0) {
-  return math::alignment_error<double>(math::quaternion_error<double>(xi, xi0)).norm();
-}
-
-}  // namespace
-
 // The §4.3 columns of one agent (name prefix p, n joints).
 void ConsensusRun::add_estimation_columns(std::vector<std::string>& cols, const std::string& p,
                                           int n) const {

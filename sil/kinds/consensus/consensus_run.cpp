@@ -11,12 +11,11 @@
 
 namespace antsm::sil {
 
-namespace {
-
-// Distance of xi_i (x) xi_0* from the nearer of +-xi^I (Lemma 3.2, (4.10)).
 double orientation_error(const Quatd& xi, const Quatd& xi0) {
   return math::alignment_error<double>(math::quaternion_error<double>(xi, xi0)).norm();
 }
+
+namespace {
 
 std::size_t channel_capacity(const Scenario& sc) {
   // Packets in flight at once: the longest delay over the packet period, with margin.
@@ -268,8 +267,8 @@ double ConsensusRun::best_lag(const CsvTable& t, std::size_t agent) const {
   while (first < n && t.at(first, 0) < sc_.metrics_from_s) {
     ++first;
   }
-  const auto max_back = static_cast<long>(std::lround(2.0 / dt));
-  const auto max_ahead = static_cast<long>(std::lround(1.0 / dt));
+  const auto max_back = std::lround(2.0 / dt);
+  const auto max_ahead = std::lround(1.0 / dt);
   double best = 1e300;
   long best_k = 0;
   for (long k = -max_ahead; k <= max_back; ++k) {

@@ -25,6 +25,10 @@
 
 namespace antsm::sil {
 
+// Distance of xi_i (x) xi_0* from the nearer of +-xi^I (Lemma 3.2, (4.10)): the orientation
+// error of the report and the time series.
+double orientation_error(const Quatd& xi, const Quatd& xi0);
+
 class ConsensusRun final : public Run {
  public:
   ConsensusRun(const Scenario& sc, const BusTapFactory& taps);

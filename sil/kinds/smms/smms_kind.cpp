@@ -17,7 +17,6 @@ namespace antsm::sil {
 
 namespace {
 
-constexpr std::array<const char*, 6> kWrench{"fx", "fy", "fz", "tx", "ty", "tz"};
 constexpr std::array<const char*, 3> kAxes{"x", "y", "z"};
 
 template <typename V, std::size_t K>
@@ -112,11 +111,11 @@ std::unique_ptr<Run> KindOf<SmmsSpec>::build(const Scenario& sc, const BusTapFac
 template <>
 void KindOf<SmmsSpec>::add_values(const RunResult& r, std::map<std::string, double>& v) const {
   const auto& s = result_of<SmmsResult>(r);
-  put_components(v, "smms.object_wrench", s.object_wrench_mean, kWrench);
-  put_components(v, "smms.leader_wrench", s.leader_wrench_mean, kWrench);
-  put_components(v, "smms.follower_wrench", s.follower_wrench_mean, kWrench);
-  put_components(v, "smms.leader_wrench_final", s.leader_wrench_final, kWrench);
-  put_components(v, "smms.predicted_wrench_final", s.predicted_wrench_final, kWrench);
+  put_components(v, "smms.object_wrench", s.object_wrench_mean, kWrenchComponents);
+  put_components(v, "smms.leader_wrench", s.leader_wrench_mean, kWrenchComponents);
+  put_components(v, "smms.follower_wrench", s.follower_wrench_mean, kWrenchComponents);
+  put_components(v, "smms.leader_wrench_final", s.leader_wrench_final, kWrenchComponents);
+  put_components(v, "smms.predicted_wrench_final", s.predicted_wrench_final, kWrenchComponents);
   const std::array<std::pair<const char*, const Vec3*>, 10> vectors{{
       {"smms.measured_force_mean", &s.measured_force_mean},
       {"smms.predicted_force_mean", &s.predicted_force_mean},

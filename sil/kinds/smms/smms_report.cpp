@@ -18,8 +18,6 @@ namespace antsm::sil {
 
 namespace {
 
-constexpr std::array<const char*, 6> kWrench{"fx", "fy", "fz", "tx", "ty", "tz"};
-
 // The thesis's allocation of §7.3 for the two distributions it shows, as printed.
 struct ThesisAllocation {
   const char* label;
@@ -100,11 +98,11 @@ void write_allocation_table(std::ostream& m, const SmmsResult& t,
     m << " thesis leader | thesis follower | thesis object |";
   }
   m << "\n| --- | --- | --- | --- |" << (th ? " --- | --- | --- |" : "") << "\n";
-  for (std::size_t k = 0; k < kWrench.size(); ++k) {
+  for (std::size_t k = 0; k < kWrenchComponents.size(); ++k) {
     const auto i = static_cast<Eigen::Index>(k);
     const bool force = k < 3;
     const int digits = force ? 3 : 5;
-    m << "| " << kWrench[k] << (force ? " (N)" : " (N m)") << " | "
+    m << "| " << kWrenchComponents[k] << (force ? " (N)" : " (N m)") << " | "
       << fixed(t.leader_wrench_mean(i), digits) << " | " << fixed(t.follower_wrench_mean(i), digits)
       << " | " << fixed(t.object_wrench_mean(i), digits) << " |";
     if (th && k == 2) {

@@ -1,11 +1,12 @@
 #include "sil/kinds/smms/smms_setup.hpp"
 
+#include "sil/common/time.hpp"
 #include "sil/kinds/sliding_gains.hpp"
 #include "sil/scenario/toml_reader.hpp"
 #include "sil/sim/arm_setup.hpp"
 
-#include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -22,10 +23,6 @@ T required(std::optional<T> v, const Scenario& sc, const std::string& what) {
     throw ScenarioError(sc.file + ": " + what);
   }
   return std::move(*v);
-}
-
-TimeNs to_ns(double s) {
-  return static_cast<TimeNs>(std::llround(s * 1e9));
 }
 
 // The sliding-mode gains every chapter-7 law takes from [smms] (§7.3: the same for all agents).

@@ -1,9 +1,11 @@
 #include "sil/kinds/teleop/teleop_sites.hpp"
 
+#include "sil/common/time.hpp"
 #include "sil/kinds/sliding_gains.hpp"
 #include "sil/scenario/toml_reader.hpp"
 
-#include <cmath>
+#include <optional>
+#include <utility>
 
 namespace antsm::sil {
 
@@ -11,10 +13,6 @@ namespace ct = control::teleop;
 using model::PhantomOmni;
 
 namespace {
-
-TimeNs to_ns(double s) {
-  return static_cast<TimeNs>(std::llround(s * 1e9));
-}
 
 ct::PLikeGains<3> p_like_gains(const TeleopSpec& t) {
   ct::PLikeGains<3> g;
