@@ -21,7 +21,10 @@ host_packages=(
   libcli11-dev
   libtomlplusplus-dev
   python3 python3-matplotlib
-  clang clang-format clang-tidy libclang-rt-14-dev
+  clang clang-format libclang-rt-14-dev
+  # clang-tidy 22 (Debian 12's security archive) does not walk the system headers' declarations:
+  # a quarter of clang-tidy 14's time on the same units (BENCHMARKS.md, the test suite).
+  clang-tidy-22
   ccache
   valgrind
   tshark

@@ -2,8 +2,8 @@
 # Static checks: `lint.sh format` (clang-format, no changes allowed) and
 # `lint.sh tidy BUILD_DIR` (clang-tidy with .clang-tidy on every firmware/hal/sil source,
 # findings are errors; clean results are cached by content, scripts/clang_tidy_cached.py).
-# Test sources are compiled with the full warning set but not clang-tidied: at ~25 s per
-# translation unit that would double the CI time.
+# Test sources are compiled with the full warning set but not clang-tidied (clang-tidy 22
+# takes ~14 s per unit: the 101 test units would add ~12 min on two cores).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -20,7 +20,7 @@ case "${1:-}" in
     # GCC-only warning flags in the compile database are not clang errors (the script adds
     # -Wno-unknown-warning-option). Clean results are cached by content: see the script.
     python3 "$root/scripts/clang_tidy_cached.py" "$build" "$root/(firmware|hal|sil)/.*\.cpp\$" \
-      -j "$(nproc)" --log "$build/clang-tidy.log"
+      -j "$(nproc)" --log "$build/clang-tidy.log" --tool clang-tidy-22
     ;;
   *)
     echo "usage: lint.sh format | tidy BUILD_DIR" >&2

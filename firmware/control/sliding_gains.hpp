@@ -13,7 +13,7 @@
 namespace antsm::control {
 
 struct SlidingGains {
-  math::NtsmExponent alpha = *math::NtsmExponent::from_ratio(7, 5);
+  math::NtsmExponent alpha = math::NtsmExponent::seven_fifths();
   double beta = 1.0;
   SwitchingGain kappa{};
   Switching switching{};

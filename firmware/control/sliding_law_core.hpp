@@ -62,7 +62,8 @@ class SlidingLawCore {
   using JointVector = typename Arm::JointVector;
   static constexpr bool kAdaptive = std::derived_from<Config, AdaptiveGains>;
 
-  // Public so that the laws inherit it.
+  // Public so that the laws inherit it: an inherited constructor keeps its access here.
+  // NOLINTNEXTLINE(bugprone-crtp-constructor-accessibility)
   SlidingLawCore(Arm model, const Config& config)
       : model_(std::move(model)), config_(config), estimate_(estimate_of(config)) {}
 

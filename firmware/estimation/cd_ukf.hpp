@@ -85,13 +85,13 @@ class CdUkf {
     const State x_start = x_;
     const Covariance p_start = p_;
     for (int k = 0; k < substeps; ++k) {
-      Moments m0{x_, p_};
+      const Moments m0{x_, p_};
       const Moments k1 = rates(f, m0, v);
       const Moments k2 = rates(f, advanced(m0, k1, 0.5 * h), v);
       const Moments k3 = rates(f, advanced(m0, k2, 0.5 * h), v);
       const Moments k4 = rates(f, advanced(m0, k3, h), v);
-      State x = x_ + (h / 6.0) * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x);
-      Covariance p = p_ + (h / 6.0) * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p);
+      const State x = x_ + (h / 6.0) * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x);
+      const Covariance p = p_ + (h / 6.0) * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p);
       if (dynamics_failed_ || !x.allFinite() || !p.allFinite()) {
         ++counters_.non_finite_dynamics;
         x_ = x_start;  // the whole prediction is dropped, not half of it

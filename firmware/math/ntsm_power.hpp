@@ -42,6 +42,9 @@ class NtsmExponent {
     return from_h((denominator + 1) / 2);
   }
 
+  // The thesis's alpha = 7/5 (h = 3), valid by construction.
+  static constexpr NtsmExponent seven_fifths() { return NtsmExponent(3); }
+
   constexpr int h() const { return h_; }
   constexpr int numerator() const { return 2 * h_ + 1; }
   constexpr int denominator() const { return 2 * h_ - 1; }

@@ -103,7 +103,7 @@ constexpr std::uint32_t crc32(std::span<const std::uint8_t> bytes) {
   for (; at + 4 <= bytes.size(); at += 4) {
     std::uint32_t word = 0;
     if (!std::is_constant_evaluated() && std::endian::native == std::endian::little) {
-      std::memcpy(&word, bytes.data() + at, sizeof word);  // one load, not four
+      std::memcpy(&word, bytes.subspan(at, sizeof word).data(), sizeof word);  // one load, not four
     } else {
       word = static_cast<std::uint32_t>(bytes[at]) |
              (static_cast<std::uint32_t>(bytes[at + 1]) << 8U) |
@@ -138,7 +138,7 @@ class Writer {
     // On a little-endian core the wire bytes are the value's own: one copy, not eight shifts.
     if constexpr (std::endian::native == std::endian::little) {
       if (at_ + sizeof v <= out_.size()) {
-        std::memcpy(out_.data() + at_, &v, sizeof v);
+        std::memcpy(out_.subspan(at_, sizeof v).data(), &v, sizeof v);
         at_ += sizeof v;
         return;
       }
@@ -178,7 +178,7 @@ class Reader {
   void operator()(double& v) {
     if constexpr (std::endian::native == std::endian::little) {
       if (at_ + sizeof v <= in_.size()) {
-        std::memcpy(&v, in_.data() + at_, sizeof v);
+        std::memcpy(&v, in_.subspan(at_, sizeof v).data(), sizeof v);
         at_ += sizeof v;
         finite_ = finite_ && std::isfinite(v);
         return;

@@ -90,10 +90,10 @@ ReadResult read_frame(int fd, Received& rx) {
   msg.msg_iovlen = 1;
   msg.msg_control = control.data();
   msg.msg_controllen = control.size();
-  ssize_t n = -1;
-  do {
+  ssize_t n = ::recvmsg(fd, &msg, MSG_DONTWAIT);
+  while (n < 0 && errno == EINTR) {
     n = ::recvmsg(fd, &msg, MSG_DONTWAIT);
-  } while (n < 0 && errno == EINTR);
+  }
   if (n < 0) {
     if (errno == EAGAIN) {  // EWOULDBLOCK is the same value on Linux
       return ReadResult::kEmpty;

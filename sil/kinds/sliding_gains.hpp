@@ -13,7 +13,7 @@ template <typename Config>
 Config sliding_gains(int alpha_h, double beta, const control::SwitchingGain& kappa,
                      const control::Switching& switching) {
   Config c;
-  c.alpha = *math::NtsmExponent::from_h(alpha_h);
+  c.alpha = math::NtsmExponent::from_h(alpha_h).value();  // the loader checked its range
   c.beta = beta;
   c.kappa = kappa;
   c.switching = switching;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 namespace antsm::sil {
@@ -132,7 +133,7 @@ double DelayProcess::sample(double t_send_s) {
       return s.mean_s;
     case DelayKind::kUniform:
       if (correlated) {
-        const double u = 0.5 * std::erfc(-correlated_unit_normal(t_send_s) / std::sqrt(2.0));
+        const double u = 0.5 * std::erfc(-correlated_unit_normal(t_send_s) / std::numbers::sqrt2);
         return s.mean_s + s.jitter_s * (2.0 * u - 1.0);
       }
       return s.mean_s + rng_.uniform(-s.jitter_s, s.jitter_s);

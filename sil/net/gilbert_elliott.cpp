@@ -16,7 +16,7 @@ double GilbertElliottSpec::loss_rate() const {
 
 void GilbertElliottSpec::validate(const std::string& where) const {
   const auto check = [&](double p, const char* name) {
-    if (!(p >= 0.0 && p <= 1.0)) {
+    if (!std::isfinite(p) || p < 0.0 || p > 1.0) {
       throw std::invalid_argument(where + "." + name + " = " + std::to_string(p) +
                                   "; expected a probability in [0, 1]");
     }

@@ -109,7 +109,7 @@ class ArmPlant {
     if (!applied_.allFinite()) {
       applied_.setZero();
     }
-    const auto steps = static_cast<long>(std::lround(duration_s / h_));
+    const auto steps = std::lround(duration_s / h_);
     for (long k = 0; k < steps && !diverged_; ++k) {
       const State next =
           math::rk4_step([this](double, const State& s) { return rate(s); }, t_, x_, h_);

@@ -84,7 +84,7 @@ bool group_has_reference(const Scenario& base, const std::string& group,
 // A run-level metric (a key of the run's kind such as "teleop.error.mean" or
 // "smms.squeeze_max") has one column; any other metric is per agent ("agents.<name>.<metric>").
 bool run_level(const Scenario& base, const std::string& metric) {
-  return metric.rfind(std::string(kind_name(base)) + ".", 0) == 0;
+  return metric.starts_with(std::string(kind_name(base)) + ".");
 }
 
 void write_group_header(std::ostringstream& m, const Scenario& base, const std::string& group,

@@ -42,7 +42,8 @@ void read_arm_dynamics(TableReader& r, ArmSpec& a) {
     a.f_gravity = u->number_or("gravity", 0.0, f);
     u->finish();
   }
-  a.true_scale = *model::true_scale_from_fractions(a.f_inertia, a.f_coriolis, a.f_gravity);
+  // The ranges above keep every fraction in [0, 0.95].
+  a.true_scale = model::true_scale_from_fractions(a.f_inertia, a.f_coriolis, a.f_gravity).value();
   if (auto f = r.optional_table("friction")) {
     const std::string m = f->choice("mapping", {"none", "joint", "thesis"});
     a.friction_mapping = m == "none"    ? FrictionMapping::kNone
@@ -121,7 +122,7 @@ void read_sensor(TableReader& r, ArmSpec& a) {
       }
       s->known({"noise_std_rad"});
       a.noise_std.clear();
-      for (double v : s->numbers("noise_variance_rad2", n, Range{0.0, 1.0, "rad^2"})) {
+      for (const double v : s->numbers("noise_variance_rad2", n, Range{0.0, 1.0, "rad^2"})) {
         a.noise_std.push_back(std::sqrt(v));
       }
     } else {

@@ -42,7 +42,7 @@ std::vector<TrajectorySample> read_trajectory_csv(const std::string& path, Table
   }
   std::string line;
   std::getline(in, line);
-  if (line.rfind("t_s,x,y,z", 0) != 0) {
+  if (!line.starts_with("t_s,x,y,z")) {
     r.fail("file", "= \"" + path + "\": the first line must be the header t_s,x,y,z");
   }
   std::vector<TrajectorySample> out;

@@ -113,7 +113,7 @@ double TableReader::to_number(std::string_view key, const toml::node& n, Range r
                         "; expected a number");
   }
   if (!std::isfinite(v) || v < r.lo || v > r.hi) {
-    std::string unit =
+    const std::string unit =
         (r.unit != nullptr && *r.unit != '\0') ? std::string(" (") + r.unit + ")" : "";
     throw ScenarioError(location(&n) + shown_key + " = " + show(v) + " is out of range: expected " +
                         show(r.lo) + " <= " + std::string(key) + " <= " + show(r.hi) + unit);
@@ -234,6 +234,7 @@ std::vector<double> TableReader::numbers(std::string_view key, std::size_t size,
                         " values; expected " + std::to_string(size));
   }
   std::vector<double> out;
+  out.reserve(a->size());
   for (std::size_t i = 0; i < a->size(); ++i) {
     out.push_back(to_number(key, *a->get(i), r, path(key) + "[" + std::to_string(i + 1) + "]"));
   }
@@ -280,6 +281,7 @@ std::vector<std::vector<double>> TableReader::matrix(std::string_view key, Range
                           "; expected an array of numbers");
     }
     std::vector<double> values;
+    values.reserve(row->size());
     for (std::size_t j = 0; j < row->size(); ++j) {
       values.push_back(
           to_number(key, *row->get(j), r, row_key + "[" + std::to_string(j + 1) + "]"));
@@ -357,6 +359,7 @@ std::vector<TableReader> TableReader::tables(std::string_view key) {
                         "; expected an array of tables ([[" + path(key) + "]])");
   }
   std::vector<TableReader> out;
+  out.reserve(a->size());
   for (std::size_t i = 0; i < a->size(); ++i) {
     out.emplace_back(*a->get(i)->as_table(), path(key) + "." + std::to_string(i), file_);
   }
@@ -369,7 +372,7 @@ void TableReader::finish() const {
     allowed += (allowed.empty() ? "" : ", ") + u;
   }
   for (const auto& [k, v] : *table_) {
-    if (used_.find(k.str()) == used_.end()) {
+    if (!used_.contains(k.str())) {
       throw ScenarioError(location(&v) + "unknown key " + path(k.str()) +
                           (allowed.empty() ? std::string(" (this table takes no keys)")
                                            : " (expected one of: " + allowed + ")"));

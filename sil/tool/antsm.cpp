@@ -52,7 +52,7 @@ std::string header_line(const fs::path& p) {
   std::ifstream in(p);
   std::string line;
   while (std::getline(in, line)) {
-    if (line.rfind("# ", 0) == 0) {
+    if (line.starts_with("# ")) {
       return line.substr(2);
     }
   }

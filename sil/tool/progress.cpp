@@ -23,7 +23,7 @@ void Progress::update(double fraction, const std::string& detail) {
   if (!enabled_) {
     return;
   }
-  const std::lock_guard<std::mutex> lock(mutex_);
+  const std::scoped_lock lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
   if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(100)) {
     return;

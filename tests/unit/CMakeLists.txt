@@ -58,6 +58,7 @@ set(antsm_unit_sources
   test_smms_joint_impedance.cpp
   test_smms_master_ntsm.cpp
   test_smms_cooperative_ntsm.cpp
+  test_teleop_master_role.cpp
 )
 add_executable(antsm_unit_tests ${antsm_unit_sources})
 # Every unit test parses GoogleTest and Eigen; parsed once here (the sanitizer build's

@@ -27,6 +27,12 @@ TEST(NtsmExponent, AcceptsOnlyTheThesisForm) {
   EXPECT_DOUBLE_EQ(e->alpha<double>(), 1.4);
 }
 
+TEST(NtsmExponent, SevenFifthsIsTheThesisDefault) {
+  constexpr NtsmExponent e = NtsmExponent::seven_fifths();
+  static_assert(e.numerator() == 7 && e.denominator() == 5);
+  EXPECT_EQ(e.h(), NtsmExponent::from_ratio(7, 5)->h());
+}
+
 TEST(NtsmExponent, ExactValuesForNegativeArguments) {
   const auto e = *NtsmExponent::from_ratio(7, 5);
   const double x = -0.2;

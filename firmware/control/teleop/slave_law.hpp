@@ -20,6 +20,8 @@ template <typename Impl, model::ArmModel A, typename Config, typename Output,
 class SlaveLaw : public SlidingLawCore<Impl, TeleopSpace<A>, Config, SlaveInput<A::kDof>, Output,
                                        HistoryCapacity> {
  public:
+  // Public for the same reason as SlidingLawCore's: the slave laws inherit it.
+  // NOLINTNEXTLINE(bugprone-crtp-constructor-accessibility)
   SlaveLaw(A nominal, const Config& config)
       : SlaveLaw::SlidingLawCore(std::move(nominal), config) {}
 

@@ -119,7 +119,7 @@ class ConsensusRole {
         qd = true_qd_;
       }
     }
-    control::FollowerInput<kDof> in = input(s.now, q, qd);
+    const control::FollowerInput<kDof> in = input(s.now, q, qd);
     diag_.law = law_output<kDof>(law_.step(in));
     tau_ = diag_.law.tau;
     state_ = diag_.law.has_published ? diag_.law.published : model_state(q, qd);

@@ -65,11 +65,15 @@ class TeleopMasterRole {
       const auto tj = control::task_jacobian<A, 7>(model_, s.q, s.qd);
       message_.state.pose = tj.pose;
       message_.state.pose_rate = tj.pose_rate;
+    } else if (!impedance_.has_value()) {
+      // A sliding-mode master built without its reference generator (6.9) has nothing to
+      // track: it commands no torque (last_ as reset above) and publishes nothing new.
     } else {
+      auto& impedance = *impedance_;
       const Vec3 x = model_.forward_kinematics(s.q).p;
       const Vec3 xd = model_.geometric_jacobian(s.q).template topRows<3>() * s.qd;
       force_feedback(s.now, x, xd);
-      reference_ = impedance_->step(s.now, f_h_, force_used_).reference;  // (6.9)
+      reference_ = impedance.step(s.now, f_h_, force_used_).reference;  // (6.9)
       control::teleop::MasterInput<kDof> in;
       in.now = s.now;
       in.q = s.q;

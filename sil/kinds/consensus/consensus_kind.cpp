@@ -69,9 +69,7 @@ Columns with_suffix(const Columns& cols, const std::string& suffix,
                     const std::string& prefix = "") {
   Columns out;
   for (const auto& c : cols) {
-    if (c.size() > suffix.size() &&
-        c.compare(c.size() - suffix.size(), suffix.size(), suffix) == 0 &&
-        c.rfind(prefix, 0) == 0) {
+    if (c.size() > suffix.size() && c.ends_with(suffix) && c.starts_with(prefix)) {
       out.push_back(c);
     }
   }
@@ -86,7 +84,7 @@ std::vector<PlotPanel> per_arm(const Scenario& sc, const Columns& cols, const st
     const std::string head = a.name + "_" + stem;
     Columns c;
     for (const auto& col : cols) {
-      if (col.rfind(head, 0) == 0 && col.size() > head.size()) {
+      if (col.starts_with(head) && col.size() > head.size()) {
         c.push_back(col);
       }
     }

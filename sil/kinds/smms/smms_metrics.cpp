@@ -164,8 +164,9 @@ void SmmsRun::record(std::span<double> row) const {
   for (const node::SmmsStep* s : {&master_.last(), &leader_.last(), &follower_.last()}) {
     put(s->tau);
   }
-  for (double v : {master_.last().theta_hat, leader_.last().theta_hat, follower_.last().theta_hat,
-                   leader_.last().self_delay_bound, follower_.last().self_delay_bound}) {
+  for (const double v :
+       {master_.last().theta_hat, leader_.last().theta_hat, follower_.last().theta_hat,
+        leader_.last().self_delay_bound, follower_.last().self_delay_bound}) {
     row[c++] = v;
   }
   const auto age_ms = [&](const auto& inbox) {

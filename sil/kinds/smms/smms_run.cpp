@@ -66,7 +66,7 @@ SmmsRun::SmmsRun(const Scenario& sc, const BusTapFactory& taps)
                  capacity(sc.network.delay, sc.network.packet_period_s)),
       to_follower_(spec_.cooperation_delay, sc.network.loss, stream_seed(sc.seed, 1002),
                    capacity(spec_.cooperation_delay, sc.network.packet_period_s)),
-      physical_(*cs::WrenchAllocation<kSlaves>::create(cooperation_.allocation)),
+      physical_(cs::WrenchAllocation<kSlaves>::create(cooperation_.allocation).value()),
       human_(arm_named(sc, spec_.master).human_force),
       desired_(spec_.desired_joints),
       stiffness_{spec_.contact_force_stiffness, spec_.contact_torque_stiffness},

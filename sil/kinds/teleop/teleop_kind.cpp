@@ -38,7 +38,8 @@ void write_setup(std::ostream& m, const Scenario& sc, const TeleopResult& t) {
     << " to slave) and T2 (slave to master) from [network.delay]; packets every "
     << sc.network.packet_period_s * 1e3 << " ms.\n";
   if (s.scheme != TeleopScheme::kPLike) {
-    m << "- Gains: alpha = " << fixed(math::NtsmExponent::from_h(s.alpha_h)->alpha<double>(), 4)
+    m << "- Gains: alpha = "
+      << fixed(math::NtsmExponent::from_h(s.alpha_h).value().alpha<double>(), 4)
       << ", beta = " << s.beta << ", kappa = " << s.kappa.kappa0 << ", switching layer "
       << s.switching.delta << "; T_bar = " << s.nominal_delay_s << " s; slave feedback "
       << (s.slave_feedback == control::FeedbackType::kNoSelfDelay ? "without self-delay"

@@ -235,8 +235,8 @@ void TeleopRun::finish(const CsvTable& table, RunResult& result) {
   tr.self_delay_bound_max = w.b_sd_max;
   tr.acceleration_bound_max = w.b_a_max;
   tr.condition =
-      control::teleop::teleop_condition(*math::NtsmExponent::from_h(spec_.alpha_h), spec_.beta,
-                                        spec_.velocity_bound, spec_.nominal_delay_s);
+      control::teleop::teleop_condition(math::NtsmExponent::from_h(spec_.alpha_h).value(),
+                                        spec_.beta, spec_.velocity_bound, spec_.nominal_delay_s);
   const double n = std::max<double>(1.0, static_cast<double>(w.samples));
   result.agents.resize(2);
   AgentResult& m = result.agents[0];
