@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace antsm::sil {
@@ -68,6 +69,10 @@ TEST(GilbertElliott, BernoulliIsMemoryless) {
 TEST(GilbertElliott, ValidationRejectsNonProbabilities) {
   EXPECT_THROW(GilbertElliottSpec({1.2, 0.1, 0.0, 1.0}).validate("loss"), std::invalid_argument);
   EXPECT_THROW(GilbertElliottSpec({0.0, 0.0, 0.0, 1.0}).validate("loss"), std::invalid_argument);
+  // NaN fails every comparison: a check written as "p < 0 || p > 1" would let it through.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(GilbertElliottSpec({nan, 0.1, 0.0, 1.0}).validate("loss"), std::invalid_argument);
+  EXPECT_THROW(GilbertElliottSpec({0.1, 0.1, nan, 1.0}).validate("loss"), std::invalid_argument);
   EXPECT_NO_THROW(GilbertElliottSpec::bernoulli(0.3).validate("loss"));
 }
 
