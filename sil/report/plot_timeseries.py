@@ -1,13 +1,27 @@
 #!/usr/bin/python3
-"""Plots columns of an antsm time-series CSV into one PNG with stacked panels.
+"""Draws every figure of an antsm run from one read of its time-series CSV.
 
-Usage: plot_timeseries.py CSV OUT.png --title TITLE --panel "Label [unit]:col1,col2" ...
+Usage: plot_timeseries.py --job JOB.json
 
-Columns are matched exactly; the first CSV column is the time axis. The PNG is written to a
-temporary file and renamed into place, so a failed run never leaves a half-written image.
+JOB.json (written by sil/report/plotter.cpp):
+  {"csv": PATH, "window": [FROM_S, TO_S],
+   "figures": [{"out": PNG, "title": TEXT,
+                "panels": [{"label": TEXT, "columns": [NAME, ...], "limits": [L, ...],
+                            "kind": "lines" | "distribution" | "events"}, ...]}, ...]}
+
+Columns are matched exactly; the first CSV column is the time axis, t in seconds. On time
+panels the metrics window [FROM_S, TO_S] is shaded, the leader's and every reference
+column (L_*, *_r_*, *ref*) are dashed, and each limit L is drawn as +-L (or named in the
+legend when it lies far outside the data, so that it does not flatten the traces). A
+distribution panel has one box per column (quartiles, median, whiskers at the 1st and 99th
+percentiles, the rest as points); an events panel puts one row per
+column with a mark at every sample where the column is nonzero (a loss burst is a run of
+marks). Each PNG is written to a temporary file and renamed into place, so a failed run
+never leaves a half-written image.
 """
 import argparse
 import csv
+import json
 import os
 import sys
 
@@ -15,58 +29,162 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 
 def read_csv(path):
     with open(path, newline="") as f:
         rows = csv.reader(f)
         header = next(rows)
-        cols = [[] for _ in header]
+        data = []
         for line_no, row in enumerate(rows, start=2):
             if len(row) != len(header):
                 sys.exit(f"{path}:{line_no}: expected {len(header)} values, found {len(row)}")
-            for i, v in enumerate(row):
-                cols[i].append(float(v))
-    return header, cols
+            data.append([float(v) for v in row])
+    table = np.array(data, dtype=float).reshape(-1, len(header))
+    return header, table
+
+
+def windowed(t, window):
+    """True when the metrics window is a strict part of the run (worth shading)."""
+    return len(t) > 0 and (window[0] > t[0] or window[1] < t[-1])
+
+
+def shade(ax, t, window):
+    if windowed(t, window):
+        ax.axvspan(window[0], window[1], color="0.92", zorder=0)
+
+
+def dashed(name):
+    """The leader's columns (L_x, not the link L_to_F1_...) and every reference."""
+    leader = name.startswith("L_") and "_to_" not in name
+    return leader or "_r_" in name or "ref" in name
+
+
+def draw_lines(ax, t, panel, column, window):
+    colors = {}
+    for n in panel["columns"]:
+        (line,) = ax.plot(t, column(n), "--" if dashed(n) else "-", linewidth=1.0, label=n)
+        colors[n] = line.get_color()
+    lo, hi = ax.get_ylim()
+    span = max(hi - lo, 1e-12)
+    limits = panel.get("limits", [])
+    # One limit per column: drawn in that column's colour; otherwise in red.
+    per_column = len(limits) == len(panel["columns"])
+    far, drawn = [], set()
+    for k, lim in enumerate(limits):
+        lim = abs(lim)
+        if lim > max(abs(lo), abs(hi)) + span:
+            far.append(lim)
+            continue
+        color = colors[panel["columns"][k]] if per_column else "tab:red"
+        if (lim, color) in drawn:
+            continue
+        drawn.add((lim, color))
+        for y in (lim, -lim):
+            ax.axhline(y, color=color, linestyle=":", linewidth=1.1)
+        lo, hi = min(lo, -lim - 0.05 * span), max(hi, lim + 0.05 * span)
+    if limits:
+        text = "limits (dotted)"
+        if far:
+            text += " +-" + ", ".join(f"{v:g}" for v in sorted(set(far))) + " off view"
+        ax.plot([], [], color="0.3", linestyle=":", linewidth=1.1, label=text)
+        ax.set_ylim(lo, hi)
+    shade(ax, t, window)
+
+
+def draw_distribution(ax, panel, column):
+    """One box per column: median, quartiles, whiskers at the 1st and 99th percentiles."""
+    names = panel["columns"]
+    data = []
+    for n in names:
+        v = column(n)
+        data.append(v[np.isfinite(v)])
+    ax.boxplot(data, vert=False, whis=(1, 99), widths=0.6, flierprops={"markersize": 2})
+    ax.set_yticks(range(1, len(names) + 1))
+    ax.set_yticklabels(names, fontsize=7)
+    ax.set_xlabel(panel["label"] + "   (box: quartiles and median; whiskers: 1st-99th percentile)")
+
+
+def draw_events(ax, t, panel, column, window):
+    names = panel["columns"]
+    for row, n in enumerate(names):
+        hit = t[column(n) > 0.5]
+        ax.plot(hit, np.full(hit.shape, row), "|", markersize=8, color="tab:red")
+    ax.set_yticks(range(len(names)))
+    ax.set_yticklabels(names, fontsize=7)
+    ax.set_ylim(-0.7, len(names) - 0.3)
+    if len(t):
+        ax.set_xlim(t[0], t[-1])
+    shade(ax, t, window)
+
+
+def check_job(job, header):
+    """Every figure's panels name known kinds and existing columns, before anything is drawn."""
+    index = set(header)
+    for fig_spec in job["figures"]:
+        for p in fig_spec["panels"]:
+            kind = p.get("kind", "lines")
+            if kind not in ("lines", "distribution", "events"):
+                sys.exit(f"plot_timeseries: {fig_spec['out']}, panel '{p['label']}': kind "
+                         f"'{kind}'; expected lines, distribution or events")
+            missing = [n for n in p["columns"] if n not in index]
+            if missing:
+                sys.exit(f"plot_timeseries: {fig_spec['out']}, panel '{p['label']}': "
+                         f"no column(s) {', '.join(missing)} in {job['csv']}")
+
+
+def draw_figure(fig_spec, header, table, window):
+    index = {name: i for i, name in enumerate(header)}
+    panels = fig_spec["panels"]
+
+    def column(n):
+        return table[:, index[n]]
+
+    t = table[:, 0]
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 2.4 * len(panels) + 0.6),
+                             squeeze=False)
+    time_axes = []
+    for ax, p in zip(axes[:, 0], panels):
+        kind = p.get("kind", "lines")
+        if kind == "distribution":
+            draw_distribution(ax, p, column)
+        elif kind == "events":
+            draw_events(ax, t, p, column, window)
+            ax.set_title(p["label"], fontsize=9, loc="left")
+            time_axes.append(ax)
+        elif kind == "lines":
+            draw_lines(ax, t, p, column, window)
+            ax.set_ylabel(p["label"])
+            time_axes.append(ax)
+        ax.grid(True, alpha=0.3)
+        if kind == "lines" and ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="upper right", fontsize=7, ncol=min(max(len(p["columns"]), 1), 6))
+    for ax in time_axes[1:]:
+        ax.sharex(time_axes[0])
+    if time_axes:
+        time_axes[-1].set_xlabel("t [s]" + ("   (shaded: metrics window)" if windowed(t, window) else ""))
+    if fig_spec.get("title"):
+        fig.suptitle(fig_spec["title"])
+    fig.tight_layout()
+    out = fig_spec["out"]
+    tmp = out + f".tmp.{os.getpid()}.png"
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, out)
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("csv")
-    ap.add_argument("out")
-    ap.add_argument("--title", default="")
-    ap.add_argument("--panel", action="append", required=True,
-                    help='"Label:col1,col2" (repeatable)')
+    ap.add_argument("--job", required=True, help="the plot job (JSON) of one run")
     args = ap.parse_args()
-
-    header, cols = read_csv(args.csv)
-    index = {name: i for i, name in enumerate(header)}
-    panels = []
-    for spec in args.panel:
-        label, _, names = spec.rpartition(":")
-        wanted = [n for n in names.split(",") if n]
-        missing = [n for n in wanted if n not in index]
-        if missing:
-            sys.exit(f"plot_timeseries: panel '{label}': no column(s) {', '.join(missing)} in {args.csv}")
-        panels.append((label, wanted))
-
-    fig, axes = plt.subplots(len(panels), 1, sharex=True, figsize=(9, 2.4 * len(panels) + 0.6),
-                             squeeze=False)
-    t = cols[0]
-    for ax, (label, names) in zip(axes[:, 0], panels):
-        for n in names:
-            style = "--" if "ref" in n else "-"
-            ax.plot(t, cols[index[n]], style, linewidth=1.0, label=n)
-        ax.set_ylabel(label)
-        ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper right", fontsize=7, ncol=min(len(names), 6))
-    axes[-1, 0].set_xlabel(header[0])
-    if args.title:
-        fig.suptitle(args.title)
-    fig.tight_layout()
-    tmp = args.out + f".tmp.{os.getpid()}.png"
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, args.out)
+    with open(args.job) as f:
+        job = json.load(f)
+    header, table = read_csv(job["csv"])
+    check_job(job, header)
+    window = [float(v) for v in job["window"]]
+    for fig_spec in job["figures"]:
+        draw_figure(fig_spec, header, table, window)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 #include "sil/report/run_report.hpp"
 
 #include "sil/report/atomic_file.hpp"
+#include "sil/report/plotter.hpp"
 #include "sil/report/report_format.hpp"
 #include "sil/sim/run_kind.hpp"
 
@@ -240,7 +241,8 @@ void write_run_outputs(const Scenario& sc, const RunResult& r, const CsvTable& t
   timeseries.write(dir / "timeseries.csv");
   write_file_atomically(dir / "summary.json", summary_json(sc, r));
   if (plots) {
-    kind_of(sc).plots(sc, timeseries.columns(), dir);
+    draw_figures(dir / "timeseries.csv", dir, kind_of(sc).plots(sc, timeseries.columns()),
+                 sc.metrics_from_s, sc.metrics_to_s);
   }
   write_file_atomically(dir / "report.md", report_markdown(sc, r, plots));
 }

@@ -86,6 +86,16 @@ struct ArmSpec {
   std::vector<double> rated_torque_nm;
 };
 
+// The most torque each joint's board applies, rated torque x limit / 1000 (0x6076, 0x6072), N m.
+inline std::vector<double> drive_torque_limits(const ArmSpec& a) {
+  std::vector<double> out;
+  out.reserve(a.rated_torque_nm.size());
+  for (const double rated : a.rated_torque_nm) {
+    out.push_back(rated * a.max_torque_permille / 1000.0);
+  }
+  return out;
+}
+
 struct NetworkSpec {
   std::vector<std::vector<double>> adjacency;
   std::vector<double> leader_weights;
@@ -351,6 +361,9 @@ Spec& spec_of(Scenario& sc) {
   }
   wrong_kind<Spec>(sc);
 }
+
+// The [[arm]] called name; throws std::invalid_argument naming it when the scenario has none.
+const ArmSpec& arm_named(const Scenario& sc, const std::string& name);
 
 // Reads, overrides and validates a scenario file; throws ScenarioError naming the key.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});

@@ -16,6 +16,8 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace antsm::sil {
 
@@ -287,6 +289,15 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   root.finish();
   detail::cross_check(s);
   return s;
+}
+
+const ArmSpec& arm_named(const Scenario& sc, const std::string& name) {
+  const auto it = std::find_if(sc.arms.begin(), sc.arms.end(),
+                               [&](const ArmSpec& a) { return a.name == name; });
+  if (it == sc.arms.end()) {
+    throw std::invalid_argument(sc.file + ": no [[arm]] named \"" + name + "\"");
+  }
+  return *it;
 }
 
 }  // namespace antsm::sil

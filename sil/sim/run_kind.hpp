@@ -8,6 +8,7 @@
 #pragma once
 
 #include "sil/report/csv_table.hpp"
+#include "sil/report/plotter.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/period_tick.hpp"
 #include "sil/sim/run_result.hpp"
@@ -70,8 +71,9 @@ class RunKind {
   virtual void add_values(const RunResult& r, std::map<std::string, double>& v) const = 0;
   virtual SummarySection summary_section(const RunResult& r) const = 0;
   virtual std::string report(const Scenario& sc, const RunResult& r, bool with_plots) const = 0;
-  virtual void plots(const Scenario& sc, const std::vector<std::string>& columns,
-                     const std::filesystem::path& dir) const = 0;
+  // The run's figures over its time-series columns (drawn by draw_figures, plotter.hpp).
+  virtual std::vector<PlotFigure> plots(const Scenario& sc,
+                                        const std::vector<std::string>& columns) const = 0;
 };
 
 // The kind of run of a RunSpec alternative: each kind (sil/kinds/<kind>/<kind>_kind.cpp)
@@ -85,8 +87,8 @@ class KindOf final : public RunKind {
   void add_values(const RunResult& r, std::map<std::string, double>& v) const override;
   SummarySection summary_section(const RunResult& r) const override;
   std::string report(const Scenario& sc, const RunResult& r, bool with_plots) const override;
-  void plots(const Scenario& sc, const std::vector<std::string>& columns,
-             const std::filesystem::path& dir) const override;
+  std::vector<PlotFigure> plots(const Scenario& sc,
+                                const std::vector<std::string>& columns) const override;
 };
 
 // The kind object of each Spec, defined in its kind's file after the members above.

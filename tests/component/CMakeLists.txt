@@ -17,6 +17,7 @@ add_executable(antsm_component_tests
   test_teleop_simulation.cpp
   test_smms_simulation.cpp
   test_smms_report.cpp
+  test_plotter.cpp
 )
 target_compile_definitions(antsm_component_tests PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_precompile_headers(antsm_component_tests PRIVATE <gtest/gtest.h> <Eigen/Core>

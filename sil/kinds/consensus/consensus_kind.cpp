@@ -94,17 +94,16 @@ std::vector<PlotPanel> per_arm(const Scenario& sc, const Columns& cols, const st
 }
 
 // §4.3: Fig. 4.17, 4.18(a) and 4.21 counterparts.
-void write_estimation_plots(const Scenario& sc, const Columns& cols, const std::string& csv,
-                            const std::filesystem::path& dir) {
+void add_estimation_plots(const Scenario& sc, const Columns& cols, std::vector<PlotFigure>& out) {
   const ControllerSpec& c = spec_of<ConsensusSpec>(sc).controller;
   if (c.estimator.enabled) {
     std::vector<PlotPanel> est = per_arm(sc, cols, "R", "R [rad^2]");
     est.push_back({"velocity error [rad/s]", with_suffix(cols, "_qd_err")});
     const std::string a0 = sc.arms.front().name;
     est.push_back({a0 + " q1 [rad] (Fig. 4.17)", {a0 + "_qm1", a0 + "_q1", a0 + "_qhat1"}});
-    plot_timeseries(csv, dir / "estimation.png",
-                    sc.name + ": measurement-noise estimates (4.33), dashed: true (Fig. 4.18a)",
-                    est);
+    out.push_back({"estimation.png",
+                   sc.name + ": measurement-noise estimates (4.33), dashed: true (Fig. 4.18a)",
+                   est});
   }
   if (!c.energy.damping.empty()) {
     std::vector<PlotPanel> en{{"energy index", with_suffix(cols, "_varpi")},
@@ -117,8 +116,8 @@ void write_estimation_plots(const Scenario& sc, const Columns& cols, const std::
         }
       }
     }
-    plot_timeseries(csv, dir / "energy.png",
-                    sc.name + ": energy indexes (4.35) and selection indexes (Fig. 4.21)", en);
+    out.push_back(
+        {"energy.png", sc.name + ": energy indexes (4.35) and selection indexes (Fig. 4.21)", en});
   }
 }
 
@@ -189,24 +188,33 @@ std::string KindOf<ConsensusSpec>::report(const Scenario& sc, const RunResult& r
 }
 
 template <>
-void KindOf<ConsensusSpec>::plots(const Scenario& sc, const Columns& cols,
-                                  const std::filesystem::path& dir) const {
+std::vector<PlotFigure> KindOf<ConsensusSpec>::plots(const Scenario& sc,
+                                                     const Columns& cols) const {
   std::vector<PlotPanel> tracking;
   for (const char* axis : {"x", "y", "z"}) {
     const auto c = with_suffix(cols, std::string("_") + axis);  // L_<axis> (leader) first
     tracking.push_back({std::string(axis) + " [m]", c});
   }
-  const std::string csv = (dir / "timeseries.csv").string();
-  plot_timeseries(csv, dir / "tracking.png", sc.name + ": end-effector positions (L: leader)",
-                  tracking);
-  plot_timeseries(csv, dir / "errors.png", sc.name + ": tracking error ||p_i - p_0||",
-                  {{"error [m]", with_suffix(cols, "_e")}});
-  plot_timeseries(csv, dir / "torques.png", sc.name + ": applied joint torques",
-                  per_arm(sc, cols, "tau", "torque [N m]"));
-  plot_timeseries(
-      csv, dir / "network.png", sc.name + ": equivalent delay (3.34) and losses",
-      {{"age [ms]", with_suffix(cols, "_age_ms")}, {"lost", with_suffix(cols, "_lost")}});
-  write_estimation_plots(sc, cols, csv, dir);
+  std::vector<PlotPanel> torques = per_arm(sc, cols, "tau", "torque [N m]");
+  for (std::size_t i = 0; i < torques.size(); ++i) {
+    torques[i].limits = drive_torque_limits(sc.arms[i]);
+  }
+  std::vector<PlotFigure> out{
+      {"tracking.png", sc.name + ": end-effector positions (L: leader, dashed)", tracking},
+      {"errors.png",
+       sc.name + ": tracking error ||p_i - p_0||",
+       {{"error [m]", with_suffix(cols, "_e")}}},
+      {"torques.png", sc.name + ": applied joint torques, dotted: the drives' torque limits",
+       torques},
+      {"network.png",
+       sc.name + ": per link, the equivalent delay (3.34) and the lost packets",
+       {{"equivalent delay [ms]", with_suffix(cols, "_age_ms"), {}, PanelKind::kDistribution},
+        {"lost packets (a run of marks is a burst)",
+         with_suffix(cols, "_lost"),
+         {},
+         PanelKind::kEvents}}}};
+  add_estimation_plots(sc, cols, out);
+  return out;
 }
 
 template <>

@@ -27,12 +27,6 @@ void put_components(std::map<std::string, double>& v, const std::string& p, cons
   }
 }
 
-struct PlotSpec {
-  std::string file;
-  std::string title;
-  std::vector<PlotPanel> panels;
-};
-
 std::vector<std::string> suffixed(const std::string& stem, const std::array<const char*, 3>& s) {
   return {stem + s[0], stem + s[1], stem + s[2]};
 }
@@ -60,7 +54,20 @@ std::vector<PlotPanel> per_axis(const std::string& name, const std::string& unit
   return out;
 }
 
-std::vector<PlotSpec> plot_specs(const std::string& n) {
+// The drive torque limits of the arm called name; none when the scenario has no such arm (a
+// report built from a result alone, as the report tests do).
+std::vector<double> limits_of(const Scenario& sc, const std::string& name) {
+  for (const auto& a : sc.arms) {
+    if (a.name == name) {
+      return drive_torque_limits(a);
+    }
+  }
+  return {};
+}
+
+std::vector<PlotFigure> plot_specs(const Scenario& sc) {
+  const std::string& n = sc.name;
+  const auto& smms = spec_of<SmmsSpec>(sc);
   std::vector<PlotPanel> object = per_axis("", "m", {"m_", "obj_"});
   object.push_back({"e^a object - desired", axes_of("obj_ea_")});
   return {
@@ -84,13 +91,16 @@ std::vector<PlotSpec> plot_specs(const std::string& n) {
       {"prediction.png", n + ": leader's force h0 and the master's prediction hhat (7.7), Fig. 7.4",
        per_axis("f_", "N", {"h0_f", "hhat_f"})},
       {"torques.png",
-       n + ": joint torques",
-       {{"master [N m]", joints_of("m_tau")},
-        {"leader [N m]", joints_of("l_tau")},
-        {"follower [N m]", joints_of("f_tau")}}},
+       n + ": joint torques, dotted: the drives' torque limits",
+       {{"master [N m]", joints_of("m_tau"), limits_of(sc, smms.master)},
+        {"leader [N m]", joints_of("l_tau"), limits_of(sc, smms.leader)},
+        {"follower [N m]", joints_of("f_tau"), limits_of(sc, smms.follower)}}},
       {"network.png",
-       n + ": equivalent delays of the channels",
-       {{"age [ms]", {"Tm0_age_ms", "T0m_age_ms", "Ti0_age_ms"}}}},
+       n + ": equivalent delays (3.34) of the channels",
+       {{"equivalent delay [ms]",
+         {"Tm0_age_ms", "T0m_age_ms", "Ti0_age_ms"},
+         {},
+         PanelKind::kDistribution}}},
   };
 }
 
@@ -185,7 +195,7 @@ std::string KindOf<SmmsSpec>::report(const Scenario& sc, const RunResult& r,
   write_network_table(m, r);
   if (with_plots) {
     m << "\n## Plots\n";
-    for (const auto& p : plot_specs(sc.name)) {
+    for (const auto& p : plot_specs(sc)) {
       m << "\n![" << p.file.substr(0, p.file.size() - 4) << "](" << p.file << ")\n";
     }
   }
@@ -194,12 +204,9 @@ std::string KindOf<SmmsSpec>::report(const Scenario& sc, const RunResult& r,
 }
 
 template <>
-void KindOf<SmmsSpec>::plots(const Scenario& sc, const std::vector<std::string>& /*columns*/,
-                             const std::filesystem::path& dir) const {
-  const std::string csv = (dir / "timeseries.csv").string();
-  for (const auto& p : plot_specs(sc.name)) {
-    plot_timeseries(csv, dir / p.file, p.title, p.panels);
-  }
+std::vector<PlotFigure> KindOf<SmmsSpec>::plots(const Scenario& sc,
+                                                const std::vector<std::string>& /*columns*/) const {
+  return plot_specs(sc);
 }
 
 template <>

@@ -13,11 +13,6 @@ using model::PhantomOmni;
 
 namespace {
 
-const ArmSpec& arm_named(const Scenario& sc, const std::string& name) {
-  return *std::find_if(sc.arms.begin(), sc.arms.end(),
-                       [&](const ArmSpec& a) { return a.name == name; });
-}
-
 std::size_t capacity(const DelaySpec& d, double packet_period_s) {
   return static_cast<std::size_t>(std::ceil(d.max_delay_s() / packet_period_s)) + 8U;
 }

@@ -192,18 +192,17 @@ std::string KindOf<TeleopSpec>::report(const Scenario& sc, const RunResult& r,
   write_network_table(m, r);
   if (with_plots) {
     m << "\n## Plots\n\n![tracking](tracking.png)\n\n![errors](errors.png)\n\n"
-      << "![forces](forces.png)\n\n![torques](torques.png)\n";
+      << "![forces](forces.png)\n\n![torques](torques.png)\n\n![network](network.png)\n";
   }
   m << "\nFiles: `timeseries.csv` (time series), `summary.json` (all figures above).\n";
   return m.str();
 }
 
 template <>
-void KindOf<TeleopSpec>::plots(const Scenario& sc, const std::vector<std::string>& /*columns*/,
-                               const std::filesystem::path& dir) const {
+std::vector<PlotFigure> KindOf<TeleopSpec>::plots(
+    const Scenario& sc, const std::vector<std::string>& /*columns*/) const {
   const std::string& m = spec_of<TeleopSpec>(sc).master;
   const std::string& s = spec_of<TeleopSpec>(sc).slave;
-  const std::string csv = (dir / "timeseries.csv").string();
   std::vector<PlotPanel> tracking;
   std::vector<PlotPanel> forces;
   for (const char* a : {"x", "y", "z"}) {
@@ -211,18 +210,27 @@ void KindOf<TeleopSpec>::plots(const Scenario& sc, const std::vector<std::string
     tracking.push_back({ax + " [m]", {m + "_r_" + ax, m + "_" + ax, s + "_" + ax}});
     forces.push_back({"f_" + ax + " [N]", {"fe_" + ax, "fhat_" + ax}});
   }
-  plot_timeseries(csv, dir / "tracking.png",
-                  sc.name + ": reference x_r, master x_m and slave x_s (Figs. 6.5-6.6)", tracking);
-  plot_timeseries(csv, dir / "errors.png", sc.name + ": x_s - x_m",
-                  {{"error [m]", {s + "_e_x", s + "_e_y", s + "_e_z"}}});
-  plot_timeseries(csv, dir / "forces.png",
-                  sc.name +
-                      ": environment force at the slave (fe) and on the master (fhat), "
-                      "Fig. 6.7",
-                  forces);
-  plot_timeseries(csv, dir / "torques.png", sc.name + ": joint torques",
-                  {{m + " [N m]", {m + "_tau1", m + "_tau2", m + "_tau3"}},
-                   {s + " [N m]", {s + "_tau1", s + "_tau2", s + "_tau3"}}});
+  return {
+      {"tracking.png",
+       sc.name + ": reference x_r (dashed), master x_m and slave x_s (Figs. 6.5-6.6)", tracking},
+      {"errors.png",
+       sc.name + ": x_s - x_m",
+       {{"error [m]", {s + "_e_x", s + "_e_y", s + "_e_z"}}}},
+      {"forces.png",
+       sc.name + ": environment force at the slave (fe) and on the master (fhat), Fig. 6.7",
+       forces},
+      {"torques.png",
+       sc.name + ": joint torques, dotted: the drives' torque limits",
+       {{m + " [N m]",
+         {m + "_tau1", m + "_tau2", m + "_tau3"},
+         drive_torque_limits(arm_named(sc, m))},
+        {s + " [N m]",
+         {s + "_tau1", s + "_tau2", s + "_tau3"},
+         drive_torque_limits(arm_named(sc, s))}}},
+      {"network.png",
+       sc.name + ": equivalent delays (3.34) of T1 (master to slave) and T2 (slave to master)",
+       {{"equivalent delay [ms]", {"T1_age_ms", "T2_age_ms"}, {}, PanelKind::kDistribution}}},
+  };
 }
 
 template <>

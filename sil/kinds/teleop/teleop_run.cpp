@@ -11,11 +11,6 @@ using model::PhantomOmni;
 
 namespace {
 
-const ArmSpec& arm_named(const Scenario& sc, const std::string& name) {
-  return *std::find_if(sc.arms.begin(), sc.arms.end(),
-                       [&](const ArmSpec& a) { return a.name == name; });
-}
-
 std::size_t channel_capacity(const Scenario& sc) {
   const double n = sc.network.delay.max_delay_s() / sc.network.packet_period_s;
   return static_cast<std::size_t>(std::ceil(n)) + 8U;
