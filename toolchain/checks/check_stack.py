@@ -104,9 +104,15 @@ def parse_disassembly(text):
     return funcs
 
 
+def is_compiler_id(path):
+    return any(part.startswith("CompilerId") for part in path.parts)
+
+
 def compiler_frames(build_dir):
     frames = {}
     for ci in pathlib.Path(build_dir).rglob("*.ci"):
+        if is_compiler_id(ci):
+            continue  # CMake's compiler-identification program has a main() of its own
         for m in CI_NODE.finditer(ci.read_text(errors="replace")):
             s = CI_SIZE.search(m.group(2))
             if s:
@@ -115,6 +121,19 @@ def compiler_frames(build_dir):
                 old = frames.get(name, (0, "static"))
                 frames[name] = (max(size, old[0]), kind if size >= old[0] else old[1])
     return frames
+
+
+def objects_without_call_graph(build_dir):
+    """The C++ objects of the build (compiled with -fcallgraph-info=su) whose .ci file is
+    missing; CMake's compiler-identification objects are not part of any image."""
+    missing = []
+    for pattern in ("*.cpp.obj", "*.cpp.o"):
+        for o in pathlib.Path(build_dir).rglob(pattern):
+            if is_compiler_id(o):
+                continue
+            if not o.with_suffix(".ci").exists():
+                missing.append(o)
+    return sorted(missing)
 
 
 def section_words(objdump, elf, section):
@@ -151,7 +170,11 @@ def main():
     funcs = parse_disassembly(dis)
     by_addr = {v["addr"]: k for k, v in funcs.items()}
     cframes = compiler_frames(a.build_dir)
-    errors = []
+    errors = [f"{o}: no call-graph file {o.with_suffix('.ci').name} beside it; the frames of "
+              "its functions would be guessed from prologues. Was the object restored by a "
+              "compiler cache that does not keep -fcallgraph-info files (ccache < 4.10)? "
+              "Rebuild without one (-DANTSM_CCACHE=OFF)"
+              for o in objects_without_call_graph(a.build_dir)]
     init_targets = [by_addr.get(w & ~1) for w in section_words(a.objdump, a.elf, ".preinit_array")
                     + section_words(a.objdump, a.elf, ".init_array")]
     for name, f in funcs.items():

@@ -16,6 +16,20 @@
 option(ANTSM_CCACHE "Compile through ccache when it is installed" ON)
 if(ANTSM_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER AND NOT CMAKE_C_COMPILER_LAUNCHER)
   find_program(ANTSM_CCACHE_PROGRAM ccache)
+  # The target builds write a call graph per object (-fcallgraph-info, the frame sizes of
+  # toolchain/checks/check_stack.py). ccache before 4.10 neither stores nor restores that
+  # file: an object served from the cache comes without it, and the stack check would lose
+  # the compiler's frame sizes. Those builds then compile without ccache.
+  if(ANTSM_CCACHE_PROGRAM AND CMAKE_CXX_FLAGS MATCHES "-fcallgraph-info")
+    execute_process(COMMAND "${ANTSM_CCACHE_PROGRAM}" --version OUTPUT_VARIABLE antsm_ccache_v
+                    ERROR_QUIET)
+    string(REGEX MATCH "[0-9]+\\.[0-9]+(\\.[0-9]+)?" antsm_ccache_v "${antsm_ccache_v}")
+    if(NOT antsm_ccache_v OR antsm_ccache_v VERSION_LESS 4.10)
+      message(STATUS "antsm: not using ccache ${antsm_ccache_v}: it does not cache the "
+                     "-fcallgraph-info files this build writes (ccache 4.10 does)")
+      set(ANTSM_CCACHE_PROGRAM "")
+    endif()
+  endif()
   if(ANTSM_CCACHE_PROGRAM)
     get_filename_component(antsm_repository "${CMAKE_CURRENT_LIST_DIR}/../.." ABSOLUTE)
     set(antsm_launcher
