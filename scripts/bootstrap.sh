@@ -59,10 +59,14 @@ case "$profile" in
   *) echo "bootstrap: unknown profile '$profile' (expected: host, vcan, target or all)" >&2; exit 2 ;;
 esac
 
+# One dpkg query for all of them (a package dpkg has never heard of is simply not listed).
+declare -A installed=()
+while read -r name state; do
+  [[ "$state" == "install ok installed" ]] && installed["${name%%:*}"]=1
+done < <(dpkg-query -W -f='${Package} ${Status}\n' "${packages[@]}" 2>/dev/null || true)
 missing=()
 for p in "${packages[@]}"; do
-  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
-  [[ "$status" == "install ok installed" ]] || missing+=("$p")
+  [[ -n "${installed[$p]:-}" ]] || missing+=("$p")
 done
 
 if ((${#missing[@]} == 0)); then

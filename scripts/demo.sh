@@ -6,6 +6,8 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 scripts/bootstrap.sh host
-cmake --preset host-release >/dev/null
+# Configured once (again when the presets change); the build re-runs CMake itself whenever a
+# CMakeLists.txt changes.
+[[ build/host-release/build.ninja -nt CMakePresets.json ]] || cmake --preset host-release >/dev/null
 cmake --build --preset host-release --target antsm
 build/host-release/sil/antsm run omni-network-pd --out out/omni-network-pd

@@ -2,6 +2,12 @@
 """Draws every figure of an antsm run from one read of its time-series CSV.
 
 Usage: plot_timeseries.py --job JOB.json
+       plot_timeseries.py --job-from-stdin
+
+With --job-from-stdin the plotter starts before the run it draws (antsm starts it beside the
+simulation, so that Python and matplotlib load while the run computes), then reads one line
+from stdin: the path of JOB.json. End of input without a line means the run drew nothing and
+the plotter exits 0.
 
 JOB.json (written by sil/report/plotter.cpp):
   {"csv": PATH, "window": [FROM_S, TO_S],
@@ -18,14 +24,20 @@ percentiles, the rest as points); an events panel puts one row per
 column with a mark at every sample where the column is nonzero (a loss burst is a run of
 marks). Each PNG is written to a temporary file and renamed into place, so a failed run
 never leaves a half-written image.
+
+The figures are drawn by as many forked workers as the process may use cores (at most one per
+figure; ANTSM_PLOT_WORKERS sets another number), after the one read of the CSV.
 """
 import argparse
 import csv
 import json
 import os
 import sys
+import warnings
 
-import matplotlib
+# One thread per worker: the workers are forked processes (before numpy starts a pool).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -34,15 +46,36 @@ import numpy as np  # noqa: E402
 
 def read_csv(path):
     with open(path, newline="") as f:
+        header = next(csv.reader(f), None)
+    if not header:
+        sys.exit(f"{path}: no header line; expected the column names, t first")
+    try:
+        with warnings.catch_warnings():  # numpy warns (not raises) on a file without rows
+            warnings.simplefilter("error", UserWarning)
+            table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, dtype=float)
+    except (ValueError, UserWarning):
+        return header, read_csv_checked(path, header)
+    if table.size == 0:
+        table = table.reshape(0, len(header))
+    if table.shape[1] != len(header):
+        return header, read_csv_checked(path, header)
+    return header, table
+
+
+def read_csv_checked(path, header):
+    """The slow reader, for a file numpy's would not take: it names the line at fault."""
+    with open(path, newline="") as f:
         rows = csv.reader(f)
-        header = next(rows)
+        next(rows)
         data = []
         for line_no, row in enumerate(rows, start=2):
             if len(row) != len(header):
                 sys.exit(f"{path}:{line_no}: expected {len(header)} values, found {len(row)}")
-            data.append([float(v) for v in row])
-    table = np.array(data, dtype=float).reshape(-1, len(header))
-    return header, table
+            try:
+                data.append([float(v) for v in row])
+            except ValueError as e:
+                sys.exit(f"{path}:{line_no}: {e}; expected {len(header)} numbers")
+    return np.array(data, dtype=float).reshape(-1, len(header))
 
 
 def windowed(t, window):
@@ -174,17 +207,100 @@ def draw_figure(fig_spec, header, table, window):
     os.replace(tmp, out)
 
 
+def worker_count(figures):
+    env = os.environ.get("ANTSM_PLOT_WORKERS")
+    if env is not None:
+        try:
+            n = int(env)
+        except ValueError:
+            n = 0
+        if n < 1:
+            sys.exit(f"plot_timeseries: ANTSM_PLOT_WORKERS={env!r}; expected a whole number >= 1")
+    else:
+        n = len(os.sched_getaffinity(0))
+    return max(1, min(n, len(figures)))
+
+
+def draw_all(figures, header, table, window):
+    """Deals the figures out to forked workers, the costliest first, and fails when any
+    worker failed."""
+    n = worker_count(figures)
+    if n == 1:
+        for fig_spec in figures:
+            draw_figure(fig_spec, header, table, window)
+        return
+    def cost(f):  # measured: a panel's axes and text cost about ten of its lines
+        return sum(10 + len(p["columns"]) for p in f["panels"])
+
+    shares, load = [[] for _ in range(n)], [0] * n
+    for f in sorted(figures, key=cost, reverse=True):
+        k = load.index(min(load))
+        shares[k].append(f)
+        load[k] += cost(f)
+    pids = []
+    for share in shares[1:]:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+        if pid == 0:
+            status = 1
+            try:
+                for fig_spec in share:
+                    draw_figure(fig_spec, header, table, window)
+                status = 0
+            except SystemExit as e:
+                print(e, file=sys.stderr)
+            except Exception as e:  # noqa: BLE001: reported, the parent fails the run
+                print(f"plot_timeseries: {type(e).__name__}: {e}", file=sys.stderr)
+            finally:
+                os._exit(status)
+        pids.append(pid)
+    failed = False
+    try:
+        for fig_spec in shares[0]:
+            draw_figure(fig_spec, header, table, window)
+    finally:
+        for pid in pids:
+            _, status = os.waitpid(pid, 0)
+            failed |= not (os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0)
+    if failed:
+        sys.exit("plot_timeseries: a plotting worker failed (its message is above)")
+
+
+def warm_up():
+    """Draws a throw-away figure into memory: the first figure of a process pays for loading
+    the fonts, the text layout and the PNG writer, and this is done while the run computes."""
+    import io
+    fig, ax = plt.subplots(2, 1, figsize=(3, 2))
+    ax[0].plot([0.0, 1.0], [0.0, 1.0], "--", label="warm-up")
+    ax[0].legend(fontsize=7)
+    ax[1].boxplot([[0.0, 1.0, 2.0]], vert=False)
+    ax[1].set_xlabel("t [s]")
+    fig.suptitle("warm-up")
+    fig.tight_layout()
+    fig.savefig(io.BytesIO(), format="png", dpi=110)
+    plt.close(fig)
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--job", required=True, help="the plot job (JSON) of one run")
+    src = ap.add_mutually_exclusive_group(required=True)
+    src.add_argument("--job", help="the plot job (JSON) of one run")
+    src.add_argument("--job-from-stdin", action="store_true",
+                     help="read the job's path from the first line of stdin (none: exit 0)")
     args = ap.parse_args()
-    with open(args.job) as f:
+    path = args.job
+    if args.job_from_stdin:
+        warm_up()
+        path = sys.stdin.readline().strip()
+        if not path:
+            return
+    with open(path) as f:
         job = json.load(f)
     header, table = read_csv(job["csv"])
     check_job(job, header)
     window = [float(v) for v in job["window"]]
-    for fig_spec in job["figures"]:
-        draw_figure(fig_spec, header, table, window)
+    draw_all(job["figures"], header, table, window)
 
 
 if __name__ == "__main__":

@@ -2,12 +2,17 @@
 
 #include "sil/report/atomic_file.hpp"
 
+#include <signal.h>
 #include <spawn.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <toml++/toml.h>
 #include <unistd.h>  // environ (glibc, _GNU_SOURCE)
 
+#include <array>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
@@ -62,17 +67,19 @@ std::string job_json(const std::filesystem::path& csv, const std::filesystem::pa
 
 }  // namespace
 
-void draw_figures(const std::filesystem::path& csv, const std::filesystem::path& dir,
-                  const std::vector<PlotFigure>& figures, double window_from_s,
-                  double window_to_s) {
-  if (figures.empty()) {
-    return;
-  }
-  const std::filesystem::path job = dir / (".plots." + std::to_string(::getpid()) + ".json");
-  write_file_atomically(job, job_json(csv, dir, figures, window_from_s, window_to_s));
+Plotter::Plotter() {
   const char* env = std::getenv("ANTSM_PYTHON");  // NOLINT(concurrency-mt-unsafe): set-up only
-  const std::string python = env != nullptr ? env : "/usr/bin/python3";
-  std::vector<std::string> args{python, script_path().string(), "--job", job.string()};
+  python_ = env != nullptr ? env : "/usr/bin/python3";
+  // A socket, not a pipe: a plotter that died early (matplotlib missing) makes send() fail
+  // with EPIPE instead of raising SIGPIPE in this process.
+  std::array<int, 2> fds{-1, -1};
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds.data()) != 0) {
+    throw std::system_error(errno, std::generic_category(), "socketpair for the plotter");
+  }
+  posix_spawn_file_actions_t actions{};
+  ::posix_spawn_file_actions_init(&actions);
+  ::posix_spawn_file_actions_adddup2(&actions, fds[1], STDIN_FILENO);
+  std::vector<std::string> args{python_, script_path().string(), "--job-from-stdin"};
   std::vector<char*> argv;
   argv.reserve(args.size() + 1);
   for (auto& a : args) {
@@ -80,19 +87,75 @@ void draw_figures(const std::filesystem::path& csv, const std::filesystem::path&
   }
   argv.push_back(nullptr);
   pid_t pid = 0;
-  const int spawned = ::posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ);
+  const int spawned = ::posix_spawn(&pid, python_.c_str(), &actions, nullptr, argv.data(), environ);
+  ::posix_spawn_file_actions_destroy(&actions);
+  ::close(fds[1]);
+  if (spawned != 0) {
+    ::close(fds[0]);
+    throw std::runtime_error("cannot start " + python_ + " to draw the plots (" +
+                             std::strerror(spawned) + "; is python3-matplotlib installed?)");
+  }
+  pid_ = pid;
+  channel_ = fds[0];
+}
+
+Plotter::~Plotter() {
+  if (pid_ > 0) {
+    ::kill(pid_, SIGTERM);  // no job sent (the run failed): nothing to draw
+    finish();
+  }
+}
+
+int Plotter::finish() {
+  if (channel_ >= 0) {
+    ::close(channel_);
+    channel_ = -1;
+  }
   int status = 0;
-  const bool waited = spawned == 0 && ::waitpid(pid, &status, 0) >= 0;
+  while (::waitpid(pid_, &status, 0) < 0) {
+    if (errno != EINTR) {
+      status = -1;
+      break;
+    }
+  }
+  pid_ = -1;
+  return status;
+}
+
+void Plotter::draw(const std::filesystem::path& csv, const std::filesystem::path& dir,
+                   const std::vector<PlotFigure>& figures, double window_from_s,
+                   double window_to_s) {
+  if (pid_ <= 0) {
+    throw std::logic_error("Plotter::draw called twice");
+  }
+  if (figures.empty()) {
+    finish();
+    return;
+  }
+  const std::filesystem::path job = dir / (".plots." + std::to_string(::getpid()) + ".json");
+  write_file_atomically(job, job_json(csv, dir, figures, window_from_s, window_to_s));
+  const std::string line = job.string() + "\n";
+  const bool sent =
+      ::send(channel_, line.data(), line.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(line.size());
+  const int status = finish();
   std::error_code ignored;
   std::filesystem::remove(job, ignored);
-  if (spawned != 0) {
-    throw std::runtime_error("cannot start " + python + " to draw the plots of " + dir.string() +
-                             " (is python3-matplotlib installed?)");
+  if (!sent || status < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error(
+        "plotting into " + dir.string() + " with " + python_ + " failed (exit status " +
+        std::to_string(status >= 0 && WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+        "; is python3-matplotlib installed?)");
   }
-  if (!waited || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error("plotting into " + dir.string() + " failed (exit status " +
-                             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+}
+
+void draw_figures(const std::filesystem::path& csv, const std::filesystem::path& dir,
+                  const std::vector<PlotFigure>& figures, double window_from_s,
+                  double window_to_s) {
+  if (figures.empty()) {
+    return;
   }
+  Plotter p;
+  p.draw(csv, dir, figures, window_from_s, window_to_s);
 }
 
 }  // namespace antsm::sil

@@ -36,8 +36,33 @@ struct PlotFigure {
   std::vector<PlotPanel> panels;
 };
 
-// Draws every figure into dir (each PNG written to a temporary name, then renamed); throws
-// std::runtime_error naming the plotter's exit status on failure.
+// The plotting process of one run, started before the run so that Python and matplotlib load
+// on another core while the simulation computes; draw() hands it the job and waits for it.
+// A plotter that is never asked to draw exits without drawing when this object goes.
+class Plotter {
+ public:
+  // Throws std::runtime_error when the interpreter cannot be started.
+  Plotter();
+  ~Plotter();
+  Plotter(const Plotter&) = delete;
+  Plotter& operator=(const Plotter&) = delete;
+  Plotter(Plotter&&) = delete;
+  Plotter& operator=(Plotter&&) = delete;
+
+  // Draws every figure into dir (each PNG written to a temporary name, then renamed); throws
+  // std::runtime_error naming the plotter's exit status on failure. Once per plotter.
+  void draw(const std::filesystem::path& csv, const std::filesystem::path& dir,
+            const std::vector<PlotFigure>& figures, double window_from_s, double window_to_s);
+
+ private:
+  int finish();  // closes the job channel and waits: the plotter's wait status
+
+  std::string python_;
+  int pid_ = -1;
+  int channel_ = -1;  // our end of the plotter's stdin
+};
+
+// One plotter, started and used at once.
 void draw_figures(const std::filesystem::path& csv, const std::filesystem::path& dir,
                   const std::vector<PlotFigure>& figures, double window_from_s, double window_to_s);
 

@@ -236,19 +236,24 @@ std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_pl
 }
 
 void write_run_outputs(const Scenario& sc, const RunResult& r, const CsvTable& timeseries,
-                       const std::filesystem::path& dir, bool plots) {
+                       const std::filesystem::path& dir, bool plots, Plotter* plotter) {
   std::filesystem::create_directories(dir);
   timeseries.write(dir / "timeseries.csv");
   write_file_atomically(dir / "summary.json", summary_json(sc, r));
   if (plots) {
-    draw_figures(dir / "timeseries.csv", dir, kind_of(sc).plots(sc, timeseries.columns()),
-                 sc.metrics_from_s, sc.metrics_to_s);
+    const auto figures = kind_of(sc).plots(sc, timeseries.columns());
+    if (plotter != nullptr) {
+      plotter->draw(dir / "timeseries.csv", dir, figures, sc.metrics_from_s, sc.metrics_to_s);
+    } else {
+      draw_figures(dir / "timeseries.csv", dir, figures, sc.metrics_from_s, sc.metrics_to_s);
+    }
   }
   write_file_atomically(dir / "report.md", report_markdown(sc, r, plots));
 }
 
-void write_run_outputs(const Simulation& sim, const std::filesystem::path& dir, bool plots) {
-  write_run_outputs(sim.scenario(), sim.result(), sim.timeseries(), dir, plots);
+void write_run_outputs(const Simulation& sim, const std::filesystem::path& dir, bool plots,
+                       Plotter* plotter) {
+  write_run_outputs(sim.scenario(), sim.result(), sim.timeseries(), dir, plots, plotter);
 }
 
 }  // namespace antsm::sil

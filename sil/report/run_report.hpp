@@ -7,6 +7,7 @@
 // What is on the page and in the plots is the run kind's (sil/sim/run_kind.hpp).
 #pragma once
 
+#include "sil/report/plotter.hpp"
 #include "sil/sim/simulation.hpp"
 
 #include <filesystem>
@@ -22,9 +23,11 @@ std::map<std::string, double> summary_values(const Scenario& sc, const RunResult
 std::string summary_json(const Scenario& sc, const RunResult& r);
 std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_plots);
 
-// Writes all outputs into dir (created if needed). Plots only when plots is true.
+// Writes all outputs into dir (created if needed). Plots only when plots is true; with a
+// plotter (started before the run, plotter.hpp) the figures are drawn by it.
 void write_run_outputs(const Scenario& sc, const RunResult& r, const CsvTable& timeseries,
-                       const std::filesystem::path& dir, bool plots);
-void write_run_outputs(const Simulation& sim, const std::filesystem::path& dir, bool plots);
+                       const std::filesystem::path& dir, bool plots, Plotter* plotter = nullptr);
+void write_run_outputs(const Simulation& sim, const std::filesystem::path& dir, bool plots,
+                       Plotter* plotter = nullptr);
 
 }  // namespace antsm::sil

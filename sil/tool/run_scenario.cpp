@@ -2,13 +2,20 @@
 
 #include "sil/report/run_report.hpp"
 
+#include <optional>
+
 namespace antsm::sil {
 
 RunResult run_scenario(const Scenario& sc, const std::filesystem::path& out, bool plots,
                        const std::function<void(double)>& progress, const BusTapFactory& taps) {
+  // The plotter loads while the run computes (on the second core where there is one).
+  std::optional<Plotter> plotter;
+  if (plots) {
+    plotter.emplace();
+  }
   Simulation sim(sc, taps);
   sim.run(progress);
-  write_run_outputs(sim, out, plots);
+  write_run_outputs(sim, out, plots, plotter ? &*plotter : nullptr);
   return sim.result();
 }
 

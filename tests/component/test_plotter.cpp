@@ -9,10 +9,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -111,6 +114,68 @@ TEST(Plotter, AMissingColumnFailsBeforeAnyFigureIsDrawn) {
     ++n;
   }
   EXPECT_EQ(n, 1U);  // the table only: no job file, no temporary image
+  fs::remove_all(dir);
+}
+
+std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    names.push_back(e.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// As a run uses it: the plotter starts first, the data is written while it loads, then it
+// draws; two forked workers share the figures.
+TEST(Plotter, StartedBeforeTheRunItDrawsWithTwoWorkers) {
+  const fs::path dir = test::scratch_path("plots-early");
+  fs::remove_all(dir);
+  ASSERT_EQ(::setenv("ANTSM_PLOT_WORKERS", "2", 1), 0);
+  Plotter plotter;
+  ASSERT_EQ(::unsetenv("ANTSM_PLOT_WORKERS"), 0);
+  const fs::path csv = write_table(dir);
+  const std::vector<PlotFigure> figs{{"a.png", "positions", {{"x [m]", {"L_x", "F1_x"}}}},
+                                     {"b.png", "torques", {{"F1 [N m]", {"F1_tau1"}, {0.3}}}},
+                                     {"c.png", "more", {{"tau [N m]", {"F1_tau2"}}}}};
+  plotter.draw(csv, dir, figs, 0.5, 1.5);
+  EXPECT_EQ(entries(dir), (std::vector<std::string>{"a.png", "b.png", "c.png", "timeseries.csv"}));
+  EXPECT_THROW(plotter.draw(csv, dir, figs, 0.5, 1.5), std::logic_error);
+  fs::remove_all(dir);
+}
+
+// A run that fails leaves its plotter unused: it goes without drawing or writing anything.
+TEST(Plotter, NeverAskedToDrawItLeavesNothing) {
+  const fs::path dir = test::scratch_path("plots-unused");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  { const Plotter unused; }
+  EXPECT_TRUE(entries(dir).empty());
+  fs::remove_all(dir);
+}
+
+TEST(Plotter, AnInterpreterThatCannotStartIsAnErrorBeforeTheRun) {
+  ASSERT_EQ(::setenv("ANTSM_PYTHON", "/nonexistent/python3", 1), 0);
+  try {
+    const Plotter p;
+    ADD_FAILURE() << "a plotter started with a missing interpreter";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/python3"), std::string::npos) << e.what();
+  }
+  ASSERT_EQ(::unsetenv("ANTSM_PYTHON"), 0);
+}
+
+TEST(Plotter, ATableWithARaggedRowFailsAndDrawsNothing) {
+  const fs::path dir = test::scratch_path("plots-ragged");
+  fs::remove_all(dir);
+  const fs::path csv = write_table(dir);
+  {
+    std::ofstream f(csv, std::ios::app);
+    f << "2.5,1.0\n";  // two values where the header has seven
+  }
+  const std::vector<PlotFigure> figs{{"a.png", "positions", {{"x [m]", {"L_x"}}}}};
+  EXPECT_THROW(draw_figures(csv, dir, figs, 0.0, 2.0), std::runtime_error);
+  EXPECT_EQ(entries(dir), (std::vector<std::string>{"timeseries.csv"}));
   fs::remove_all(dir);
 }
 
