@@ -28,6 +28,8 @@ host_packages=(
   ccache
   valgrind
   tshark
+  # MuJoCo 2.2, the simulator our plant is compared with (tests/bench/bench_mujoco.cpp).
+  libmujoco-dev
 )
 
 # tests/vcan: the guest kernel itself is not installed; tests/vcan/vm/build_vm.sh

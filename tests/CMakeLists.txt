@@ -5,6 +5,28 @@ add_library(antsm_test_support INTERFACE)
 target_include_directories(antsm_test_support INTERFACE "${PROJECT_SOURCE_DIR}")
 target_link_libraries(antsm_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
+# MuJoCo 2.2 (Debian libmujoco-dev) for the comparison of our plant with it (issue 19): the
+# component test and the benchmark. Found by hand: Debian 12's mujocoConfig.cmake names
+# /usr/include/libqhull_r, which the package does not pull in.
+find_path(ANTSM_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(ANTSM_MUJOCO_LIBRARY mujoco)
+if(NOT ANTSM_MUJOCO_INCLUDE_DIR OR NOT ANTSM_MUJOCO_LIBRARY)
+  message(FATAL_ERROR "antsm: MuJoCo not found (mujoco/mujoco.h: ${ANTSM_MUJOCO_INCLUDE_DIR}, "
+                      "libmujoco: ${ANTSM_MUJOCO_LIBRARY}); expected Debian's libmujoco-dev "
+                      "(scripts/bootstrap.sh host installs it)")
+endif()
+file(STRINGS "${ANTSM_MUJOCO_INCLUDE_DIR}/mujoco/mujoco.h" antsm_mj_version
+     REGEX "#define mjVERSION_HEADER")
+string(REGEX MATCH "[0-9]+" antsm_mj_version "${antsm_mj_version}")
+if(antsm_mj_version LESS 222)
+  message(FATAL_ERROR "antsm: MuJoCo ${antsm_mj_version} in ${ANTSM_MUJOCO_INCLUDE_DIR}; "
+                      "expected 222 (2.2.2) or later")
+endif()
+add_library(antsm_mujoco INTERFACE)
+add_library(antsm::mujoco ALIAS antsm_mujoco)
+target_include_directories(antsm_mujoco SYSTEM INTERFACE "${ANTSM_MUJOCO_INCLUDE_DIR}")
+target_link_libraries(antsm_mujoco INTERFACE "${ANTSM_MUJOCO_LIBRARY}")
+
 add_subdirectory(unit)
 add_subdirectory(component)
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
@@ -34,6 +56,13 @@ target_compile_definitions(antsm_bench_sil PRIVATE ANTSM_SOURCE_DIR="${PROJECT_S
 add_test(NAME bench_sil_smoke COMMAND antsm_bench_sil --benchmark_min_time=0.001
          "--benchmark_filter=BM_LoopbackArmBus|BM_SilOmniGroup/arms:1/")
 set_tests_properties(bench_sil_smoke PROPERTIES LABELS "bench")
+add_executable(antsm_bench_mujoco bench/bench_mujoco.cpp)
+target_link_libraries(antsm_bench_mujoco PRIVATE antsm_sil antsm::mujoco benchmark::benchmark
+                      antsm_warnings)
+target_compile_definitions(antsm_bench_mujoco PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(antsm_bench_mujoco PRIVATE "${PROJECT_SOURCE_DIR}")
+add_test(NAME bench_mujoco_smoke COMMAND antsm_bench_mujoco --benchmark_min_time=0.001)
+set_tests_properties(bench_mujoco_smoke PROPERTIES LABELS "bench")
 endif()
 
 # The host side of the Cortex-M timing campaign (tests/target, counted by callgrind in

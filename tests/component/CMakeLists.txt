@@ -37,3 +37,11 @@ gtest_discover_tests(antsm_sil_no_step_allocation_test PROPERTIES LABELS "compon
 add_test(NAME can_capture_decodes_in_tshark
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_capture.sh" $<TARGET_FILE:antsm>)
 set_tests_properties(can_capture_decodes_in_tshark PROPERTIES LABELS "component")
+
+# Our plant against MuJoCo (Debian libmujoco-dev): the MJCF models of sil/plant/mjcf/ and the
+# agreement of the two RK4 trajectories; its own binary, the only one that links MuJoCo.
+add_executable(antsm_mujoco_plant_test test_mujoco_plant.cpp)
+target_compile_definitions(antsm_mujoco_plant_test PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(antsm_mujoco_plant_test PRIVATE antsm_sil antsm::mujoco antsm_test_support
+                      antsm_warnings antsm_sanitizers)
+gtest_discover_tests(antsm_mujoco_plant_test PROPERTIES LABELS "component" DISCOVERY_TIMEOUT 60)
