@@ -79,25 +79,7 @@ TwoLinkPlanar::JointVector TwoLinkPlanar::gravity(const JointVector& q) const {
 }
 
 DynamicsTerms<2> TwoLinkPlanar::dynamics(const JointVector& q, const JointVector& qd) const {
-  // inertia(), coriolis() qd and gravity() term for term, with cos(q1 + q2) from the angle-sum
-  // identity: two sin/cos pairs instead of four separate calls.
-  const double c1 = std::cos(q(0));
-  const double s1 = std::sin(q(0));
-  const double c2 = std::cos(q(1));
-  const double s2 = std::sin(q(1));
-  const double c12 = c1 * c2 - s1 * s2;
-  DynamicsTerms<2> t;
-  const double m11 = p_.m1 * p_.lc1 * p_.lc1 +
-                     p_.m2 * (p_.l1 * p_.l1 + p_.lc2 * p_.lc2 + 2.0 * p_.l1 * p_.lc2 * c2) + p_.i1 +
-                     p_.i2;
-  const double m12 = p_.m2 * (p_.lc2 * p_.lc2 + p_.l1 * p_.lc2 * c2) + p_.i2;
-  const double m22 = p_.m2 * p_.lc2 * p_.lc2 + p_.i2;
-  t.inertia << m11, m12, m12, m22;
-  const double c = p_.m2 * p_.l1 * p_.lc2 * s2;
-  t.coriolis_qd << -c * qd(1) * qd(0) + -c * (qd(0) + qd(1)) * qd(1), c * qd(0) * qd(0);
-  t.gravity << (p_.m1 * p_.lc1 + p_.m2 * p_.l1) * p_.g * c1 + p_.m2 * p_.lc2 * p_.g * c12,
-      p_.m2 * p_.lc2 * p_.g * c12;
-  return t;
+  return {inertia(q), coriolis(q, qd) * qd, gravity(q)};
 }
 
 double TwoLinkPlanar::potential_energy(const JointVector& q) const {

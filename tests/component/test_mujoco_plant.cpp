@@ -61,7 +61,7 @@ TEST(MujocoPlant, ModelsStepWithRk4AtTheSilPhysicsStep) {
 
 // The same RK4 on the same equations: after 2 s of a free fall under gravity the joint
 // angles agree to kReleaseAngleTolerance (mujoco_arm.hpp; measured: 8e-15 rad on the Omni,
-// 3e-15 rad on the 2-link arm), while the arm has travelled more than a radian. A 0.1 % change
+// 9e-16 rad on the 2-link arm), while the arm has travelled more than a radian. A 0.1 % change
 // of one mass in the MJCF moves the Omni's trajectory by 4e-3 rad.
 void report(const ReleaseAgreement& r) {
   std::cout << "  largest difference over 2 s: " << r.max_angle_difference_rad << " rad, "

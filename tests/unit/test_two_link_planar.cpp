@@ -77,19 +77,6 @@ TEST(TwoLinkPlanar, SeedCoriolisIsTheChristoffelForm) {
   }
 }
 
-TEST(TwoLinkPlanar, CombinedDynamicsTermsEqualTheSeparateOnes) {
-  const TwoLinkPlanar arm;
-  test::Sampler s(48);
-  for (int k = 0; k < 100; ++k) {
-    const Vec<double, 2> q = s.uniform<2>(-3.0, 3.0);
-    const Vec<double, 2> qd = s.uniform<2>(-3.0, 3.0);
-    const DynamicsTerms<2> t = arm.dynamics(q, qd);
-    EXPECT_LT((t.inertia - arm.inertia(q)).norm(), 1e-15);
-    EXPECT_LT((t.coriolis_qd - arm.coriolis(q, qd) * qd).norm(), 1e-13);
-    EXPECT_LT((t.gravity - arm.gravity(q)).norm(), 1e-14);
-  }
-}
-
 TEST(TwoLinkPlanar, GravityIsTheGradientOfThePotential) {
   const TwoLinkPlanar arm;
   test::Sampler s(55);
