@@ -2,7 +2,6 @@
 
 #include "sil/report/atomic_file.hpp"
 
-#include <signal.h>
 #include <spawn.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -11,6 +10,7 @@
 
 #include <array>
 #include <cerrno>
+#include <csignal>  // kill (POSIX)
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
