@@ -5,8 +5,8 @@
 // also a component test (tests/component/test_mujoco_plant.cpp).
 //
 // Our rigid plant is the like-for-like one (no friction, stiction or hard stops, as the MJCF
-// models); our full plant (the thesis's friction (3.27) and LuGre stiction, as the SIL runs
-// the Omni) is timed beside it for reference.
+// models); our full Omni plant (the thesis's task-space friction (3.27) with its coefficients,
+// and LuGre stiction at the Table 3.4 breakaway torques) is timed beside it for reference.
 #include "tests/support/mujoco_arm.hpp"
 
 #include <benchmark/benchmark.h>
@@ -23,16 +23,7 @@ using antsm::model::PhantomOmni;
 using antsm::model::TwoLinkPlanar;
 namespace test = antsm::test;
 
-template <typename A>
-typename A::JointVector release_pose();
-template <>
-PhantomOmni::JointVector release_pose<PhantomOmni>() {
-  return {0.3, 0.6, -1.2};
-}
-template <>
-TwoLinkPlanar::JointVector release_pose<TwoLinkPlanar>() {
-  return {0.4, 0.8};
-}
+using test::release_pose;
 
 template <typename A>
 void BM_OursRk4Step(benchmark::State& state) {

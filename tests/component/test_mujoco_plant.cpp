@@ -70,7 +70,8 @@ void report(const ReleaseAgreement& r) {
 }
 
 TEST(MujocoPlant, OmniZeroTorqueReleaseAgreesAfterTwoSeconds) {
-  const ReleaseAgreement r = zero_torque_release<model::PhantomOmni>(Vec3(0.3, 0.6, -1.2), 2.0);
+  const ReleaseAgreement r =
+      zero_torque_release<model::PhantomOmni>(release_pose<model::PhantomOmni>(), 2.0);
   report(r);
   EXPECT_LE(r.max_angle_difference_rad, kReleaseAngleTolerance);
   EXPECT_LE(r.max_rate_difference_radps, kReleaseRateTolerance);
@@ -79,7 +80,7 @@ TEST(MujocoPlant, OmniZeroTorqueReleaseAgreesAfterTwoSeconds) {
 
 TEST(MujocoPlant, TwoLinkZeroTorqueReleaseAgreesAfterTwoSeconds) {
   const ReleaseAgreement r =
-      zero_torque_release<model::TwoLinkPlanar>(model::TwoLinkPlanar::JointVector(0.4, 0.8), 2.0);
+      zero_torque_release<model::TwoLinkPlanar>(release_pose<model::TwoLinkPlanar>(), 2.0);
   report(r);
   EXPECT_LE(r.max_angle_difference_rad, kReleaseAngleTolerance);
   EXPECT_LE(r.max_rate_difference_radps, kReleaseRateTolerance);

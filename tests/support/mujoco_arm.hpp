@@ -37,6 +37,18 @@ inline const char* mjcf_file<model::TwoLinkPlanar>() {
   return "two_link_planar.xml";
 }
 
+// The pose each arm is released from, at rest (the test and the benchmark use the same).
+template <typename A>
+typename A::JointVector release_pose();
+template <>
+inline model::PhantomOmni::JointVector release_pose<model::PhantomOmni>() {
+  return {0.3, 0.6, -1.2};
+}
+template <>
+inline model::TwoLinkPlanar::JointVector release_pose<model::TwoLinkPlanar>() {
+  return {0.4, 0.8};
+}
+
 template <int N>
 class MujocoArm {
  public:
