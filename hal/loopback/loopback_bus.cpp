@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 
 namespace antsm::hal::loopback {
@@ -18,75 +19,115 @@ std::uint64_t arbitration_key(const Frame& f) {
          static_cast<std::uint64_t>(f.remote);
 }
 
-struct BitWriter {
-  std::array<std::uint64_t, 2> bits{};  // up to 128 bits, MSB first in order of appending
-  std::uint32_t n = 0;
-  std::uint16_t crc = 0;
-  void put(std::uint32_t value, std::uint32_t width, bool in_crc = true) {
-    for (std::uint32_t k = width; k-- > 0;) {
-      const bool b = ((value >> k) & 1U) != 0;
-      if (in_crc) {  // CRC-15, polynomial 0x4599 (ISO 11898-1 §10.4.2.6)
-        const bool top = ((crc >> 14U) & 1U) != 0;
-        std::uint32_t next = (static_cast<std::uint32_t>(crc) << 1U) & 0x7FFFU;
-        if (b != top) {
-          next ^= 0x4599U;
-        }
-        crc = static_cast<std::uint16_t>(next);
-      }
-      if (b) {
-        bits[n / 64U] |= 1ULL << (63U - (n % 64U));
-      }
-      ++n;
+// CRC-15 of ISO 11898-1 §10.4.2.6 (polynomial 0x4599, register cleared), eight bits at a
+// time: entry i is the register after shifting the byte i in from a cleared register.
+constexpr std::array<std::uint16_t, 256> make_crc15_table() {
+  std::array<std::uint16_t, 256> t{};
+  for (std::uint32_t i = 0; i < 256; ++i) {
+    std::uint32_t crc = i << 7U;
+    for (int k = 0; k < 8; ++k) {
+      crc = (crc & 0x4000U) != 0 ? ((crc << 1U) ^ 0x4599U) & 0x7FFFU : (crc << 1U) & 0x7FFFU;
     }
+    t[i] = static_cast<std::uint16_t>(crc);
   }
-  bool at(std::uint32_t k) const { return ((bits[k / 64U] >> (63U - (k % 64U))) & 1ULL) != 0; }
+  return t;
+}
+constexpr std::array<std::uint16_t, 256> kCrc15 = make_crc15_table();
+
+std::uint32_t crc15_byte(std::uint32_t crc, std::uint32_t byte) {
+  return ((crc << 8U) & 0x7FFFU) ^ kCrc15[((crc >> 7U) ^ byte) & 0xFFU];
+}
+
+// The bits from SOF to the end of the CRC sequence, first bit at the MSB of word 0.
+struct Bits {
+  std::array<std::uint64_t, 2> w{};
+  std::uint32_t n = 0;
+  void put(std::uint64_t value, std::uint32_t width) {  // width <= 64, n + width <= 128
+    const std::uint32_t word = n / 64U;
+    const std::uint32_t room = 64U - n % 64U;
+    if (width <= room) {
+      w[word] |= value << (room - width);
+    } else {
+      w[word] |= value >> (width - room);
+      w[word + 1U] |= value << (64U - (width - room));
+    }
+    n += width;
+  }
+  // The 64 bits from bit k on (zeros past the end).
+  std::uint64_t from(std::uint32_t k) const {
+    if (k >= 128U) {
+      return 0;
+    }
+    if (k >= 64U) {
+      return w[1] << (k - 64U);
+    }
+    return k == 0 ? w[0] : (w[0] << k) | (w[1] >> (64U - k));
+  }
 };
+
+// Stuff bits (ISO 11898-1 §10.5): after five equal bits a complementary bit is inserted,
+// and it counts in the next run. Walks the runs of equal bits, not the bits: a run of L
+// bits that follows a stuff bit of its own value (carry = 1) has its first stuff bit after
+// 5 - carry bits and one more after every further 5; it hands carry = 1 to the next run when
+// its last stuff bit came right after its last bit.
+std::uint32_t stuff_bits(const Bits& b) {
+  std::uint32_t stuffed = 0;
+  std::uint32_t carry = 0;
+  std::uint32_t k = 0;
+  while (k < b.n) {
+    const bool one = (b.from(k) >> 63U) != 0;
+    std::uint32_t run = 0;
+    for (;;) {
+      const std::uint64_t v = one ? ~b.from(k + run) : b.from(k + run);
+      const auto c = static_cast<std::uint32_t>(std::countl_zero(v));
+      run += c;
+      if (c < 64U || k + run >= b.n) {
+        break;
+      }
+    }
+    run = std::min(run, b.n - k);
+    const std::uint32_t need = 5U - carry;
+    if (run >= need) {
+      stuffed += 1U + (run - need) / 5U;
+      carry = (run - need) % 5U == 0 ? 1U : 0U;
+    } else {
+      carry = 0;
+    }
+    k += run;
+  }
+  return stuffed;
+}
 
 }  // namespace
 
 std::uint32_t frame_bits(const Frame& f) {
-  BitWriter w;
   const std::uint32_t dlc = f.dlc > 8 ? 8U : f.dlc;
-  w.put(0, 1);  // SOF
-  if (f.extended) {
-    w.put((f.id >> 18U) & 0x7FFU, 11);
-    w.put(1, 1);  // SRR
-    w.put(1, 1);  // IDE
-    w.put(f.id & 0x3FFFFU, 18);
-    w.put(f.remote ? 1U : 0U, 1);  // RTR
-    w.put(0, 2);                   // r1, r0
-  } else {
-    w.put(f.id & 0x7FFU, 11);
-    w.put(f.remote ? 1U : 0U, 1);  // RTR
-    w.put(0, 1);                   // IDE
-    w.put(0, 1);                   // r0
+  const std::uint32_t data_bytes = f.remote ? 0U : dlc;
+  // Arbitration and control fields, SOF (0) first. The CRC takes them padded with leading
+  // zeros to whole bytes: zeros shifted into a cleared register leave it cleared.
+  std::uint64_t head = 0;
+  std::uint32_t head_bits = 0;
+  const std::uint64_t rtr = f.remote ? 1U : 0U;
+  if (f.extended) {  // SOF, base id 11, SRR 1, IDE 1, id extension 18, RTR, r1, r0, DLC 4
+    head = (static_cast<std::uint64_t>((f.id >> 18U) & 0x7FFU) << 27U) | (3ULL << 25U) |
+           (static_cast<std::uint64_t>(f.id & 0x3FFFFU) << 7U) | (rtr << 6U) | (f.dlc & 0x0FU);
+    head_bits = 39;
+  } else {  // SOF, id 11, RTR, IDE 0, r0, DLC 4
+    head = (static_cast<std::uint64_t>(f.id & 0x7FFU) << 7U) | (rtr << 6U) | (f.dlc & 0x0FU);
+    head_bits = 19;
   }
-  w.put(f.dlc & 0x0FU, 4);
-  if (!f.remote) {
-    for (std::uint32_t k = 0; k < dlc; ++k) {
-      w.put(f.data[k], 8);
-    }
+  std::uint32_t crc = 0;
+  for (std::uint32_t k = (head_bits + 7U) / 8U; k-- > 0;) {
+    crc = crc15_byte(crc, static_cast<std::uint32_t>((head >> (8U * k)) & 0xFFU));
   }
-  w.put(w.crc, 15, false);
-  // Stuffing: after five equal bits a complementary bit is inserted (and counts in the run).
-  std::uint32_t stuffed = 0;
-  std::uint32_t run = 1;
-  bool last = w.at(0);
-  for (std::uint32_t k = 1; k < w.n; ++k) {
-    const bool b = w.at(k);
-    if (b == last) {
-      if (++run == 5) {
-        ++stuffed;
-        last = !b;  // the stuff bit starts a new run
-        run = 1;
-        continue;
-      }
-    } else {
-      run = 1;
-    }
-    last = b;
+  Bits b;
+  b.put(head, head_bits);
+  for (std::uint32_t k = 0; k < data_bytes; ++k) {
+    crc = crc15_byte(crc, f.data[k]);
+    b.put(f.data[k], 8);
   }
-  return w.n + stuffed + 10U + 3U;  // CRC delimiter, ACK slot + delimiter, EOF 7; IFS 3
+  b.put(crc, 15);
+  return b.n + stuff_bits(b) + 10U + 3U;  // CRC delimiter, ACK slot + delimiter, EOF 7; IFS 3
 }
 
 Port::Port(const BusParams& p) : params_(p) {

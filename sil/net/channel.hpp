@@ -85,9 +85,8 @@ class Channel {
           std::size_t capacity)
       : delay_(delay, stream_seed(seed, 1)),
         loss_(loss, stream_seed(seed, 2)),
-        capacity_(capacity) {
-    queue_.reserve(capacity);
-  }
+        capacity_(capacity),
+        ring_(capacity) {}
 
   SendResult send(TimeNs now, const Payload& payload) {
     ++stats_.sent;
@@ -106,7 +105,7 @@ class Channel {
     }
     in_burst_ = false;
     const double d = delay_.sample(to_seconds(now));
-    if (queue_.size() >= capacity_) {
+    if (count_ >= capacity_) {
       ++stats_.overflowed;
       ++seq_;
       return SendResult::kOverflow;
@@ -116,31 +115,33 @@ class Channel {
     stats_.delay_min_s = first ? d : std::min(stats_.delay_min_s, d);
     stats_.delay_max_s = first ? d : std::max(stats_.delay_max_s, d);
     const TimeNs arrive = now + to_ns(d);
-    // Insert keeping arrival order; delays vary little, so this is near the back.
-    auto pos = queue_.end();
-    while (pos != queue_.begin() && (pos - 1)->arrive > arrive) {
+    // Insert keeping arrival order (a later packet that arrives at the same time stays
+    // behind); delays vary little, so this is at or near the back of the ring.
+    std::size_t pos = count_;
+    while (pos > 0 && at(pos - 1).arrive > arrive) {
       --pos;
     }
-    queue_.insert(pos, InFlight{arrive, Packet<Payload>{seq_++, now, payload}});
+    for (std::size_t k = count_; k > pos; --k) {
+      at(k) = at(k - 1);
+    }
+    at(pos) = InFlight{arrive, Packet<Payload>{seq_++, now, payload}};
+    ++count_;
     return SendResult::kQueued;
   }
 
   template <typename Receiver>
   void deliver(TimeNs now, Receiver& receiver) {
-    std::size_t n = 0;
-    while (n < queue_.size() && queue_[n].arrive <= now) {
-      receiver.accept(queue_[n].packet);
-      ++n;
-    }
-    if (n > 0) {
-      queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(n));
-      stats_.delivered += n;
+    while (count_ > 0 && ring_[head_].arrive <= now) {
+      receiver.accept(ring_[head_].packet);
+      head_ = head_ + 1 == capacity_ ? 0 : head_ + 1;
+      --count_;
+      ++stats_.delivered;
     }
   }
 
   const ChannelStats& stats() const { return stats_; }
   bool in_bad_state() const { return loss_.bad(); }
-  std::size_t in_flight() const { return queue_.size(); }
+  std::size_t in_flight() const { return count_; }
 
  private:
   struct InFlight {
@@ -150,8 +151,16 @@ class Channel {
 
   DelayProcess delay_;
   GilbertElliott loss_;
+  // The k-th packet in flight, in arrival order (k < capacity_).
+  InFlight& at(std::size_t k) {
+    const std::size_t i = head_ + k;
+    return ring_[i >= capacity_ ? i - capacity_ : i];
+  }
+
   std::size_t capacity_;
-  std::vector<InFlight> queue_;
+  std::vector<InFlight> ring_;  // fixed at construction: capacity_ slots
+  std::size_t head_ = 0;
+  std::size_t count_ = 0;
   ChannelStats stats_;
   std::uint32_t seq_ = 0;
   std::uint64_t burst_ = 0;

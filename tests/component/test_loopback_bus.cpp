@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <random>
+#include <vector>
 
 namespace antsm::hal::loopback {
 namespace {
@@ -38,6 +41,82 @@ TEST(LoopbackBus, FrameLengthLiesBetweenNominalAndWorstCaseStuffing) {
   // Long runs of equal bits are stuffed: an all-zero frame needs more bits than one whose
   // data alternates.
   EXPECT_GT(frame_bits(frame(0x000, 8, 0x00)), frame_bits(frame(0x2AA, 8, 0x55)));
+}
+
+// The frame written out bit by bit, as a transmitter does: the fields, the CRC-15 computed
+// one bit at a time, then a complementary bit inserted after every five equal bits of the
+// stream being sent (stuff bits included). A receiver's check: the unstuffed bits with the
+// CRC appended leave the register cleared.
+std::uint32_t reference_frame_bits(const Frame& f) {
+  std::vector<bool> bits;
+  const auto put = [&](std::uint32_t value, int width) {
+    for (int k = width - 1; k >= 0; --k) {
+      bits.push_back(((value >> k) & 1U) != 0);
+    }
+  };
+  put(0, 1);
+  if (f.extended) {
+    put((f.id >> 18U) & 0x7FFU, 11);
+    put(3, 2);
+    put(f.id & 0x3FFFFU, 18);
+    put(f.remote ? 1U : 0U, 1);
+    put(0, 2);
+  } else {
+    put(f.id & 0x7FFU, 11);
+    put(f.remote ? 1U : 0U, 1);
+    put(0, 2);
+  }
+  put(f.dlc & 0x0FU, 4);
+  for (int k = 0; !f.remote && k < std::min<int>(f.dlc, 8); ++k) {
+    put(f.data[static_cast<std::size_t>(k)], 8);
+  }
+  const auto crc_of = [](const std::vector<bool>& v) {
+    std::uint32_t crc = 0;
+    for (const bool b : v) {
+      const bool top = ((crc >> 14U) & 1U) != 0;
+      crc = (crc << 1U) & 0x7FFFU;
+      if (b != top) {
+        crc ^= 0x4599U;
+      }
+    }
+    return crc;
+  };
+  put(crc_of(bits), 15);
+  EXPECT_EQ(crc_of(bits), 0U);
+  std::vector<bool> wire;
+  int run = 0;
+  for (const bool b : bits) {
+    run = !wire.empty() && wire.back() == b ? run + 1 : 1;
+    wire.push_back(b);
+    if (run == 5) {
+      wire.push_back(!b);
+      run = 1;
+    }
+  }
+  return static_cast<std::uint32_t>(wire.size()) + 10U + 3U;
+}
+
+TEST(LoopbackBus, FrameLengthEqualsTheBitByBitTransmitter) {
+  std::mt19937 rng(21);
+  // Bytes with long runs of equal bits as well as random ones: runs across field
+  // boundaries, runs longer than a machine word, stuff bits that start the next run.
+  const std::array<std::uint8_t, 6> runs{0x00, 0xFF, 0x0F, 0xF0, 0x1F, 0xE0};
+  for (int k = 0; k < 200000; ++k) {
+    Frame f;
+    f.extended = (k % 2) == 0;
+    const std::uint32_t id_mask = f.extended ? 0x1FFFFFFFU : 0x7FFU;
+    const auto pick = rng() % 4;
+    f.id = pick == 0 ? 0U : pick == 1 ? id_mask : static_cast<std::uint32_t>(rng()) & id_mask;
+    f.remote = rng() % 8 == 0;
+    f.dlc = static_cast<std::uint8_t>(rng() % 16);  // 9-15: the DLC field, 8 data bytes
+    const bool runny = rng() % 2 == 0;
+    for (auto& b : f.data) {
+      b = runny ? runs[rng() % runs.size()] : static_cast<std::uint8_t>(rng());
+    }
+    ASSERT_EQ(frame_bits(f), reference_frame_bits(f))
+        << "id 0x" << std::hex << f.id << " ext " << f.extended << " dlc " << std::dec << int{f.dlc}
+        << " remote " << f.remote;
+  }
 }
 
 TEST(LoopbackBus, LowestIdentifierWinsArbitration) {

@@ -6,6 +6,7 @@
 #include "sil/scenario/toml_reader.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -255,6 +256,11 @@ void ConsensusRun::finish_agent(std::size_t i, const CsvTable& table, RunResult&
   }
 }
 
+// The lag k (in records, leader ahead for k > 0) that minimises the mean squared distance
+// between the agent's path and the leader's shifted by k, over the rows of the metrics
+// window. Each lag's sum runs over its rows in increasing order, so the figure does not
+// depend on how the work is grouped: four lags are summed side by side (independent sums,
+// interleaved) over the rows they share, each with its own rows before and after.
 double ConsensusRun::best_lag(const CsvTable& t, std::size_t agent) const {
   const std::size_t n = t.row_count();
   if (n < 4) {
@@ -267,27 +273,73 @@ double ConsensusRun::best_lag(const CsvTable& t, std::size_t agent) const {
   while (first < n && t.at(first, 0) < sc_.metrics_from_s) {
     ++first;
   }
-  const auto max_back = std::lround(2.0 / dt);
-  const auto max_ahead = std::lround(1.0 / dt);
-  double best = 1e300;
-  long best_k = 0;
-  for (long k = -max_ahead; k <= max_back; ++k) {
-    double sum = 0.0;
-    std::size_t count = 0;
-    for (std::size_t r = first; r < n; ++r) {
-      const long src = static_cast<long>(r) - k;
-      if (src < 0 || src >= static_cast<long>(n) || t.at(r, 0) > sc_.metrics_to_s) {
-        continue;
-      }
+  std::size_t last = first;  // the window's rows are [first, last): the time column increases
+  while (last < n && t.at(last, 0) <= sc_.metrics_to_s) {
+    ++last;
+  }
+  std::vector<double> x(3 * n);
+  std::vector<double> l(3 * n);
+  for (std::size_t r = 0; r < n; ++r) {
+    for (std::size_t d = 0; d < 3; ++d) {
+      x[3 * r + d] = t.at(r, cx + d);
+      l[3 * r + d] = t.at(r, lx + d);
+    }
+  }
+  const auto sn = static_cast<long>(n);
+  // Rows r of lag k: in the window and with a leader row r - k in the table.
+  const auto lo = [&](long k) { return std::max(static_cast<long>(first), k); };
+  const auto hi = [&](long k) { return std::min(static_cast<long>(last), sn + k); };
+  const auto add_rows = [&](long k, long from, long to, double& sum) {
+    for (long r = from; r < to; ++r) {
+      const double* xr = &x[static_cast<std::size_t>(3 * r)];
+      const double* lr = &l[static_cast<std::size_t>(3 * (r - k))];
       for (std::size_t d = 0; d < 3; ++d) {
-        const double e = t.at(r, cx + d) - t.at(static_cast<std::size_t>(src), lx + d);
+        const double e = xr[d] - lr[d];
         sum += e * e;
       }
-      ++count;
     }
-    if (count > 0 && sum / static_cast<double>(count) < best) {
-      best = sum / static_cast<double>(count);
-      best_k = k;
+  };
+  const auto max_back = std::lround(2.0 / dt);
+  const auto max_ahead = std::lround(1.0 / dt);
+  constexpr long kLanes = 4;
+  double best = 1e300;
+  long best_k = 0;
+  for (long k0 = -max_ahead; k0 <= max_back; k0 += kLanes) {
+    const long lanes = std::min(kLanes, max_back - k0 + 1);
+    std::array<double, kLanes> sum{};
+    // lo() and hi() do not decrease with k: the rows all lanes share are [lo(last lane),
+    // hi(first lane)).
+    const long shared_from = lo(k0 + lanes - 1);
+    const long shared_to = hi(k0);
+    if (lanes == kLanes && shared_from < shared_to) {
+      for (long j = 0; j < kLanes; ++j) {
+        add_rows(k0 + j, lo(k0 + j), shared_from, sum[static_cast<std::size_t>(j)]);
+      }
+      for (long r = shared_from; r < shared_to; ++r) {
+        const double* xr = &x[static_cast<std::size_t>(3 * r)];
+        for (long j = 0; j < kLanes; ++j) {
+          const double* lr = &l[static_cast<std::size_t>(3 * (r - k0 - j))];
+          double& s = sum[static_cast<std::size_t>(j)];
+          for (std::size_t d = 0; d < 3; ++d) {
+            const double e = xr[d] - lr[d];
+            s += e * e;
+          }
+        }
+      }
+      for (long j = 0; j < kLanes; ++j) {
+        add_rows(k0 + j, shared_to, hi(k0 + j), sum[static_cast<std::size_t>(j)]);
+      }
+    } else {
+      for (long j = 0; j < lanes; ++j) {
+        add_rows(k0 + j, lo(k0 + j), hi(k0 + j), sum[static_cast<std::size_t>(j)]);
+      }
+    }
+    for (long j = 0; j < lanes; ++j) {
+      const long count = hi(k0 + j) - lo(k0 + j);
+      if (count > 0 && sum[static_cast<std::size_t>(j)] / static_cast<double>(count) < best) {
+        best = sum[static_cast<std::size_t>(j)] / static_cast<double>(count);
+        best_k = k0 + j;
+      }
     }
   }
   return static_cast<double>(best_k) * dt;
