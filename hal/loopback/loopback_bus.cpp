@@ -66,36 +66,56 @@ struct Bits {
 };
 
 // Stuff bits (ISO 11898-1 §10.5): after five equal bits a complementary bit is inserted,
-// and it counts in the next run. Walks the runs of equal bits, not the bits: a run of L
-// bits that follows a stuff bit of its own value (carry = 1) has its first stuff bit after
-// 5 - carry bits and one more after every further 5; it hands carry = 1 to the next run when
-// its last stuff bit came right after its last bit.
-std::uint32_t stuff_bits(const Bits& b) {
+// and it counts in the next run. The transmitter's state is the value of the last bit on
+// the wire and how many equal bits end there (1-4; the fifth is answered by the stuff bit at
+// once): 8 states, index 4 * value + count - 1.
+struct Stuffer {
+  std::uint32_t value = 1;  // before SOF (0): as after a recessive bit, so SOF starts a run
+  std::uint32_t count = 1;
   std::uint32_t stuffed = 0;
-  std::uint32_t carry = 0;
-  std::uint32_t k = 0;
-  while (k < b.n) {
-    const bool one = (b.from(k) >> 63U) != 0;
-    std::uint32_t run = 0;
-    for (;;) {
-      const std::uint64_t v = one ? ~b.from(k + run) : b.from(k + run);
-      const auto c = static_cast<std::uint32_t>(std::countl_zero(v));
-      run += c;
-      if (c < 64U || k + run >= b.n) {
-        break;
-      }
+  constexpr void bit(std::uint32_t b) {
+    if (b == value && ++count == 5) {
+      ++stuffed;
+      value = b ^ 1U;
+      count = 1;
+    } else if (b != value) {
+      value = b;
+      count = 1;
     }
-    run = std::min(run, b.n - k);
-    const std::uint32_t need = 5U - carry;
-    if (run >= need) {
-      stuffed += 1U + (run - need) / 5U;
-      carry = (run - need) % 5U == 0 ? 1U : 0U;
-    } else {
-      carry = 0;
-    }
-    k += run;
   }
-  return stuffed;
+};
+
+// Eight bits at a time: entry [state][byte] is the state after the byte (bits 0-2) and the
+// stuff bits it needed (bits 3-4).
+constexpr std::array<std::array<std::uint8_t, 256>, 8> make_stuff_table() {
+  std::array<std::array<std::uint8_t, 256>, 8> t{};
+  for (std::uint32_t state = 0; state < 8; ++state) {
+    for (std::uint32_t byte = 0; byte < 256; ++byte) {
+      Stuffer s{state / 4U, state % 4U + 1U, 0};
+      for (int k = 7; k >= 0; --k) {
+        s.bit((byte >> static_cast<std::uint32_t>(k)) & 1U);
+      }
+      t[state][byte] = static_cast<std::uint8_t>((4U * s.value + s.count - 1U) | (s.stuffed << 3U));
+    }
+  }
+  return t;
+}
+constexpr auto kStuff = make_stuff_table();
+
+std::uint32_t stuff_bits(const Bits& b) {
+  std::uint32_t state = 4;  // value 1, count 1
+  std::uint32_t stuffed = 0;
+  std::uint32_t k = 0;
+  for (; k + 8U <= b.n; k += 8U) {
+    const std::uint8_t e = kStuff[state][static_cast<std::size_t>(b.from(k) >> 56U)];
+    state = e & 7U;
+    stuffed += static_cast<std::uint32_t>(e) >> 3U;
+  }
+  Stuffer s{state / 4U, state % 4U + 1U, stuffed};
+  for (const std::uint64_t rest = b.from(k); k < b.n; ++k) {
+    s.bit(static_cast<std::uint32_t>(rest >> (63U - (k % 8U))) & 1U);
+  }
+  return s.stuffed;
 }
 
 }  // namespace

@@ -258,9 +258,10 @@ void ConsensusRun::finish_agent(std::size_t i, const CsvTable& table, RunResult&
 
 // The lag k (in records, leader ahead for k > 0) that minimises the mean squared distance
 // between the agent's path and the leader's shifted by k, over the rows of the metrics
-// window. Each lag's sum runs over its rows in increasing order, so the figure does not
-// depend on how the work is grouped: four lags are summed side by side (independent sums,
-// interleaved) over the rows they share, each with its own rows before and after.
+// window. Each lag's sum runs over its rows in increasing order, coordinate by coordinate,
+// so the figure does not depend on how the work is grouped: eight neighbouring lags are
+// summed side by side (independent sums, one per vector lane) over the rows they share, and
+// each over its own rows before and after.
 double ConsensusRun::best_lag(const CsvTable& t, std::size_t agent) const {
   const std::size_t n = t.row_count();
   if (n < 4) {
@@ -277,68 +278,77 @@ double ConsensusRun::best_lag(const CsvTable& t, std::size_t agent) const {
   while (last < n && t.at(last, 0) <= sc_.metrics_to_s) {
     ++last;
   }
-  std::vector<double> x(3 * n);
-  std::vector<double> l(3 * n);
-  for (std::size_t r = 0; r < n; ++r) {
-    for (std::size_t d = 0; d < 3; ++d) {
-      x[3 * r + d] = t.at(r, cx + d);
-      l[3 * r + d] = t.at(r, lx + d);
+  // Column by column: the leader's rows r - k of neighbouring lags k are neighbours.
+  std::array<std::vector<double>, 3> x;
+  std::array<std::vector<double>, 3> l;
+  for (std::size_t d = 0; d < 3; ++d) {
+    x[d].resize(n);
+    l[d].resize(n);
+    for (std::size_t r = 0; r < n; ++r) {
+      x[d][r] = t.at(r, cx + d);
+      l[d][r] = t.at(r, lx + d);
     }
   }
   const auto sn = static_cast<long>(n);
   // Rows r of lag k: in the window and with a leader row r - k in the table.
   const auto lo = [&](long k) { return std::max(static_cast<long>(first), k); };
   const auto hi = [&](long k) { return std::min(static_cast<long>(last), sn + k); };
+  const auto at = [](const std::vector<double>& v, long i) {
+    return v[static_cast<std::size_t>(i)];
+  };
   const auto add_rows = [&](long k, long from, long to, double& sum) {
     for (long r = from; r < to; ++r) {
-      const double* xr = &x[static_cast<std::size_t>(3 * r)];
-      const double* lr = &l[static_cast<std::size_t>(3 * (r - k))];
       for (std::size_t d = 0; d < 3; ++d) {
-        const double e = xr[d] - lr[d];
+        const double e = at(x[d], r) - at(l[d], r - k);
         sum += e * e;
       }
     }
   };
   const auto max_back = std::lround(2.0 / dt);
   const auto max_ahead = std::lround(1.0 / dt);
-  constexpr long kLanes = 4;
+  constexpr long kLanes = 8;
   double best = 1e300;
   long best_k = 0;
   for (long k0 = -max_ahead; k0 <= max_back; k0 += kLanes) {
     const long lanes = std::min(kLanes, max_back - k0 + 1);
+    // Lane m sums lag k0 + lanes - 1 - m, whose leader row for row r is r - k0 - lanes + 1 + m.
+    const auto lag = [&](long m) { return k0 + lanes - 1 - m; };
     std::array<double, kLanes> sum{};
-    // lo() and hi() do not decrease with k: the rows all lanes share are [lo(last lane),
-    // hi(first lane)).
-    const long shared_from = lo(k0 + lanes - 1);
-    const long shared_to = hi(k0);
+    // lo() and hi() do not decrease with k: the rows every lane has are [lo(largest lag),
+    // hi(smallest lag)).
+    const long shared_from = lo(lag(0));
+    const long shared_to = hi(lag(lanes - 1));
     if (lanes == kLanes && shared_from < shared_to) {
-      for (long j = 0; j < kLanes; ++j) {
-        add_rows(k0 + j, lo(k0 + j), shared_from, sum[static_cast<std::size_t>(j)]);
+      for (long m = 0; m < kLanes; ++m) {
+        add_rows(lag(m), lo(lag(m)), shared_from, sum[static_cast<std::size_t>(m)]);
       }
       for (long r = shared_from; r < shared_to; ++r) {
-        const double* xr = &x[static_cast<std::size_t>(3 * r)];
-        for (long j = 0; j < kLanes; ++j) {
-          const double* lr = &l[static_cast<std::size_t>(3 * (r - k0 - j))];
-          double& s = sum[static_cast<std::size_t>(j)];
-          for (std::size_t d = 0; d < 3; ++d) {
-            const double e = xr[d] - lr[d];
-            s += e * e;
+        for (std::size_t d = 0; d < 3; ++d) {
+          const double xr = at(x[d], r);
+          const double* lr = &l[d][static_cast<std::size_t>(r - lag(0))];
+          for (std::size_t m = 0; m < static_cast<std::size_t>(kLanes); ++m) {
+            const double e = xr - lr[m];
+            sum[m] += e * e;
           }
         }
       }
-      for (long j = 0; j < kLanes; ++j) {
-        add_rows(k0 + j, shared_to, hi(k0 + j), sum[static_cast<std::size_t>(j)]);
+      for (long m = 0; m < kLanes; ++m) {
+        add_rows(lag(m), shared_to, hi(lag(m)), sum[static_cast<std::size_t>(m)]);
       }
     } else {
-      for (long j = 0; j < lanes; ++j) {
-        add_rows(k0 + j, lo(k0 + j), hi(k0 + j), sum[static_cast<std::size_t>(j)]);
+      for (long m = 0; m < lanes; ++m) {
+        add_rows(lag(m), lo(lag(m)), hi(lag(m)), sum[static_cast<std::size_t>(m)]);
       }
     }
-    for (long j = 0; j < lanes; ++j) {
-      const long count = hi(k0 + j) - lo(k0 + j);
-      if (count > 0 && sum[static_cast<std::size_t>(j)] / static_cast<double>(count) < best) {
-        best = sum[static_cast<std::size_t>(j)] / static_cast<double>(count);
-        best_k = k0 + j;
+    for (long m = lanes - 1; m >= 0; --m) {  // in increasing lag: the first minimum wins
+      const long count = hi(lag(m)) - lo(lag(m));
+      if (count <= 0) {
+        continue;
+      }
+      const double mean = sum[static_cast<std::size_t>(m)] / static_cast<double>(count);
+      if (mean < best) {
+        best = mean;
+        best_k = lag(m);
       }
     }
   }
