@@ -4,7 +4,11 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(Threads REQUIRED)
 
+# The one object that names the repository's path (sil/common/source_dir.hpp).
+configure_file(common/source_dir.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/source_dir.cpp" @ONLY)
+
 add_library(antsm_sil STATIC
+  "${CMAKE_CURRENT_BINARY_DIR}/generated/source_dir.cpp"
   net/delay_model.cpp
   net/gilbert_elliott.cpp
   net/graph.cpp
@@ -48,12 +52,10 @@ add_library(antsm_sil STATIC
   tool/bus_load_report.cpp
 )
 target_include_directories(antsm_sil PUBLIC "${PROJECT_SOURCE_DIR}")
-target_compile_definitions(antsm_sil PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(antsm_sil PUBLIC antsm::firmware antsm::hal antsm::hal_loopback tomlplusplus::tomlplusplus
                       Threads::Threads PRIVATE antsm_warnings antsm_sanitizers)
 
 add_executable(antsm tool/antsm.cpp)
-target_compile_definitions(antsm PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(antsm PRIVATE antsm_sil CLI11::CLI11 antsm_warnings antsm_sanitizers)
 
 # The vcan node processes (tests/vcan): the arm controller and the joint boards of one

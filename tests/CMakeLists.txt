@@ -52,14 +52,12 @@ add_test(NAME bench_control_smoke COMMAND antsm_bench_control --benchmark_min_ti
 set_tests_properties(bench_control_smoke PROPERTIES LABELS "bench")
 add_executable(antsm_bench_sil bench/bench_sil.cpp)
 target_link_libraries(antsm_bench_sil PRIVATE antsm_sil benchmark::benchmark antsm_warnings)
-target_compile_definitions(antsm_bench_sil PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME bench_sil_smoke COMMAND antsm_bench_sil --benchmark_min_time=0.001
          "--benchmark_filter=BM_LoopbackArmBus|BM_SilOmniGroup/arms:1/")
 set_tests_properties(bench_sil_smoke PROPERTIES LABELS "bench")
 add_executable(antsm_bench_mujoco bench/bench_mujoco.cpp)
 target_link_libraries(antsm_bench_mujoco PRIVATE antsm_sil antsm::mujoco benchmark::benchmark
                       antsm_warnings)
-target_compile_definitions(antsm_bench_mujoco PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(antsm_bench_mujoco PRIVATE "${PROJECT_SOURCE_DIR}")
 add_test(NAME bench_mujoco_smoke COMMAND antsm_bench_mujoco --benchmark_min_time=0.001)
 set_tests_properties(bench_mujoco_smoke PROPERTIES LABELS "bench")

@@ -4,6 +4,7 @@
 //   antsm list
 //   antsm check SCENARIO [--set key=value ...]
 // SCENARIO is a path or the name of a bundled scenario (sil/scenarios/NAME.toml).
+#include "sil/common/source_dir.hpp"
 #include "sil/report/can_capture.hpp"
 #include "sil/report/case_report.hpp"
 #include "sil/report/run_report.hpp"
@@ -32,7 +33,7 @@ namespace fs = std::filesystem;
 using antsm::sil::Scenario;
 
 fs::path bundled_dir() {
-  return fs::path(ANTSM_SOURCE_DIR) / "sil" / "scenarios";
+  return antsm::sil::source_dir() / "sil" / "scenarios";
 }
 
 std::string resolve_scenario(const std::string& arg) {

@@ -6,6 +6,7 @@
 // command PDO through the loopback bus and the nodes) without the plant, as frames per
 // second. BM_SilThesisCase: a chapter-6 and a chapter-7 case end to end, through the nodes and
 // direct. Command: `make bench`.
+#include "sil/common/source_dir.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/node_bus.hpp"
 #include "sil/sim/simulation.hpp"
@@ -99,7 +100,7 @@ BENCHMARK(BM_SilOmniGroup)
 // "Case 1" (master, leader, follower); wiring 0 through the CAN nodes, 1 direct.
 void BM_SilThesisCase(benchmark::State& state) {
   const bool teleop = state.range(0) == 0;
-  const std::string file = std::string(ANTSM_SOURCE_DIR) + "/sil/scenarios/" +
+  const std::string file = (antsm::sil::source_dir() / "sil" / "scenarios").string() + "/" +
                            (teleop ? "ch6-bilateral.toml" : "ch7-smms.toml");
   const char* const case_name =
       teleop ? "antsm, time-varying reference" : "Case 1: zeta = lambda = 0.5";

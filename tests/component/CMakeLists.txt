@@ -19,7 +19,6 @@ add_executable(antsm_component_tests
   test_smms_report.cpp
   test_plotter.cpp
 )
-target_compile_definitions(antsm_component_tests PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_precompile_headers(antsm_component_tests PRIVATE <gtest/gtest.h> <Eigen/Core>
                           <Eigen/Geometry>)
 target_link_libraries(antsm_component_tests PRIVATE antsm_sil antsm::hal_loopback antsm::hal_udp antsm_test_support antsm_warnings
@@ -28,7 +27,6 @@ gtest_discover_tests(antsm_component_tests PROPERTIES LABELS "component" DISCOVE
 
 # Separate binary: it replaces the global allocation functions to count them.
 add_executable(antsm_sil_no_step_allocation_test test_sil_no_step_allocation.cpp)
-target_compile_definitions(antsm_sil_no_step_allocation_test PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(antsm_sil_no_step_allocation_test PRIVATE antsm_sil antsm_test_support
                       antsm_warnings antsm_sanitizers)
 gtest_discover_tests(antsm_sil_no_step_allocation_test PROPERTIES LABELS "component")
@@ -41,7 +39,6 @@ set_tests_properties(can_capture_decodes_in_tshark PROPERTIES LABELS "component"
 # Our plant against MuJoCo (Debian libmujoco-dev): the MJCF models of sil/plant/mjcf/ and the
 # agreement of the two RK4 trajectories; its own binary, the only one that links MuJoCo.
 add_executable(antsm_mujoco_plant_test test_mujoco_plant.cpp)
-target_compile_definitions(antsm_mujoco_plant_test PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(antsm_mujoco_plant_test PRIVATE antsm_sil antsm::mujoco antsm_test_support
                       antsm_warnings antsm_sanitizers)
 gtest_discover_tests(antsm_mujoco_plant_test PROPERTIES LABELS "component" DISCOVERY_TIMEOUT 60)

@@ -1,5 +1,6 @@
 // The figures of a run (sil/report/plotter.hpp): what the kinds ask for, and one plotter
 // process drawing them all from one CSV, with nothing half-written on failure.
+#include "sil/common/source_dir.hpp"
 #include "sil/report/csv_table.hpp"
 #include "sil/report/plotter.hpp"
 #include "sil/scenario/scenario.hpp"
@@ -26,7 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string bundled_scenario(const std::string& name) {
-  return (fs::path(ANTSM_SOURCE_DIR) / "sil" / "scenarios" / (name + ".toml")).string();
+  return (antsm::sil::source_dir() / "sil" / "scenarios" / (name + ".toml")).string();
 }
 
 const PlotFigure& figure(const std::vector<PlotFigure>& figs, const std::string& file) {

@@ -1,5 +1,6 @@
 // Scenario validation: every bad input is rejected with the file, the line, the dotted key,
 // the value and what was expected; every bundled scenario is valid.
+#include "sil/common/source_dir.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/scenario/toml_reader.hpp"
 
@@ -198,7 +199,7 @@ TEST_F(ScenarioFile, TomlSyntaxErrorsCarryLineAndColumn) {
 }
 
 TEST(BundledScenarios, AllValidate) {
-  const fs::path dir = fs::path(ANTSM_SOURCE_DIR) / "sil" / "scenarios";
+  const fs::path dir = antsm::sil::source_dir() / "sil" / "scenarios";
   int n = 0;
   for (const auto& f : fs::directory_iterator(dir)) {
     if (f.path().extension() == ".toml") {

@@ -1,6 +1,7 @@
 // DESIGN.md: "The SIL may allocate during set-up, never inside a step." Proof: the number of
 // allocations a run makes does not depend on its length, so the control periods themselves
 // make none (what remains is the set-up of the results at the end of the run).
+#include "sil/common/source_dir.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/simulation.hpp"
 
@@ -46,8 +47,7 @@ namespace {
 
 long allocations_of_a_run(const std::string& scenario, double seconds) {
   const std::string file =
-      (std::filesystem::path(ANTSM_SOURCE_DIR) / "sil" / "scenarios" / (scenario + ".toml"))
-          .string();
+      (antsm::sil::source_dir() / "sil" / "scenarios" / (scenario + ".toml")).string();
   Simulation sim(load_scenario(
       file, {"scenario.duration_s=" + std::to_string(seconds), "output.metrics_from_s=0.5"}));
   const long before = g_allocations.load();

@@ -1,3 +1,4 @@
+#include "sil/common/source_dir.hpp"
 #include "sil/report/run_report.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/simulation.hpp"
@@ -12,8 +13,7 @@ namespace antsm::sil {
 namespace {
 
 std::string bundled(const std::string& name) {
-  return (std::filesystem::path(ANTSM_SOURCE_DIR) / "sil" / "scenarios" / (name + ".toml"))
-      .string();
+  return (antsm::sil::source_dir() / "sil" / "scenarios" / (name + ".toml")).string();
 }
 
 std::vector<std::string> short_run(std::uint64_t seed) {

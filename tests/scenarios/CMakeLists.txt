@@ -11,7 +11,6 @@ add_executable(antsm_scenario_specs
   spec_ch7.cpp
   spec_node_wiring.cpp
 )
-target_compile_definitions(antsm_scenario_specs PRIVATE ANTSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(antsm_scenario_specs PRIVATE "${PROJECT_SOURCE_DIR}")
 target_link_libraries(antsm_scenario_specs PRIVATE antsm_sil Catch2::Catch2 antsm_warnings
                       antsm_sanitizers)

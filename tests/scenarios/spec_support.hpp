@@ -2,6 +2,7 @@
 // the outputs under the build tree for inspection when a spec fails.
 #pragma once
 
+#include "sil/common/source_dir.hpp"
 #include "sil/report/case_report.hpp"
 #include "sil/report/run_report.hpp"
 #include "sil/scenario/scenario.hpp"
@@ -16,8 +17,7 @@
 namespace antsm::spec {
 
 inline std::string bundled(const std::string& name) {
-  return (std::filesystem::path(ANTSM_SOURCE_DIR) / "sil" / "scenarios" / (name + ".toml"))
-      .string();
+  return (antsm::sil::source_dir() / "sil" / "scenarios" / (name + ".toml")).string();
 }
 
 // Runs the scenario and writes its outputs (without plots) to spec-out/<name>.

@@ -6,6 +6,7 @@
 
 #include "firmware/model/phantom_omni.hpp"
 #include "firmware/model/two_link_planar.hpp"
+#include "sil/common/source_dir.hpp"
 #include "sil/plant/arm_plant.hpp"
 
 #include <mujoco/mujoco.h>
@@ -22,7 +23,7 @@
 namespace antsm::test {
 
 inline std::filesystem::path mjcf_path(const std::string& file) {
-  return std::filesystem::path(ANTSM_SOURCE_DIR) / "sil" / "plant" / "mjcf" / file;
+  return antsm::sil::source_dir() / "sil" / "plant" / "mjcf" / file;
 }
 
 // The MJCF file of each of our arms.
