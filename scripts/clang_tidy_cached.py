@@ -11,6 +11,9 @@ remembered under a key made of everything the result depends on:
   - the translation unit's compile command (without its output file),
   - the path and content of every file the translation unit includes, as the clang
     preprocessor finds them now (`clang++ -M` with the same flags, run every time).
+Paths inside the build directory and the repository enter the key relative to them, so a
+second clone of the same commit finds the results of the first; everything outside (the
+compilers, the system headers) enters as it is.
 Change any of those and the unit is checked again; findings are never cached. The cache lives
 in $ANTSM_TIDY_CACHE, else $XDG_CACHE_HOME/antsm/clang-tidy, else ~/.cache/antsm/clang-tidy;
 `ANTSM_TIDY_CACHE=off` disables it. Entries unused for 30 days are removed.
@@ -103,26 +106,39 @@ def file_digest(path):
     return digest
 
 
-def unit_key(entry, base_digest):
+class Places:
+    """Writes the build directory and the repository as <build> and <src> (the build
+    directory first: it is usually inside the repository)."""
+
+    def __init__(self, build, root):
+        self.pairs = [(str(build), "<build>"), (str(root), "<src>")]
+
+    def text(self, s):
+        for prefix, name in self.pairs:
+            s = s.replace(prefix, name)
+        return s
+
+
+def unit_key(entry, base_digest, places):
     args = without_output(compile_args(entry))
     deps = dependencies(entry, args)
     if deps is None:
         return None
     h = hashlib.sha256(base_digest.encode())
-    h.update("\0".join(args).encode() + b"\0")
+    h.update(places.text("\0".join(args)).encode() + b"\0")
     for dep in deps:
         path = (Path(entry["directory"]) / dep).resolve()
         try:
             digest = file_digest(path)
         except OSError:
             return None
-        h.update(str(path).encode() + b"\0")
+        h.update(places.text(str(path)).encode() + b"\0")
         h.update(digest)
     return h.hexdigest()
 
 
-def check_unit(entry, build, tool, base_digest, cache):
-    key = unit_key(entry, base_digest) if cache else None
+def check_unit(entry, build, tool, base_digest, cache, places):
+    key = unit_key(entry, base_digest, places) if cache else None
     marker = cache / key if key else None
     if marker is not None and marker.exists():
         marker.touch()
@@ -182,6 +198,7 @@ def main():
     base_digest = hashlib.sha256(
         (tool_version(opts.tool) + "\0" + " ".join(EXTRA_ARGS) + "\0" +
          repo_config_digest(root)).encode()).hexdigest()
+    places = Places(build, root)
     cache = cache_dir()
     if cache is not None:
         try:
@@ -193,7 +210,8 @@ def main():
 
     hits, failures, log = 0, [], []
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, opts.j)) as pool:
-        futures = [pool.submit(check_unit, e, build, opts.tool, base_digest, cache) for e in entries]
+        futures = [pool.submit(check_unit, e, build, opts.tool, base_digest, cache, places)
+                   for e in entries]
         for fut in concurrent.futures.as_completed(futures):
             name, hit, output, seconds = fut.result()
             hits += hit
