@@ -105,4 +105,9 @@ const R& result_of(const RunResult& r) {
 // (may be empty) sees every frame on that arm's bus, stamped with the nodes' clock.
 using BusTapFactory = std::function<std::function<void(const hal::Frame&)>(const std::string&)>;
 
+// The tap of one arm's bus; none when the factory is empty (nothing captures).
+inline BusTap tap_of(const BusTapFactory& taps, const std::string& name) {
+  return taps ? taps(name) : BusTap{};
+}
+
 }  // namespace antsm::sil

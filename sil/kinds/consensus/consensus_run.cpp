@@ -40,7 +40,7 @@ std::unique_ptr<ConsensusAgentBase> make_agent(const Scenario& sc, const ArmSpec
                                                std::uint64_t seed, std::vector<InLink> links,
                                                const LeaderTrajectory& leader,
                                                const BusTapFactory& taps) {
-  BusTap tap = taps ? taps(a.name) : BusTap{};
+  BusTap tap = tap_of(taps, a.name);
   if (a.model == ArmKind::kOmni) {
     return std::make_unique<ConsensusAgent<model::PhantomOmni>>(sc, a, seed, std::move(links),
                                                                 leader, std::move(tap));

@@ -17,10 +17,6 @@ std::size_t capacity(const DelaySpec& d, double packet_period_s) {
   return static_cast<std::size_t>(std::ceil(d.max_delay_s() / packet_period_s)) + 8U;
 }
 
-BusTap tap_of(const BusTapFactory& taps, const std::string& name) {
-  return taps ? taps(name) : BusTap{};
-}
-
 // The boards of a slave are rated for its drive limit when the scenario lifts it.
 std::vector<double> slave_rating(const SmmsSpec& s) {
   if (s.slave_torque_limit_nm <= 0.0) {

@@ -23,10 +23,6 @@ ArmPlant<PhantomOmni>::Config device_config(const Scenario& sc, const ArmSpec& a
   return c;
 }
 
-BusTap tap_of(const BusTapFactory& taps, const std::string& name) {
-  return taps ? taps(name) : BusTap{};
-}
-
 Vec3 true_position(const SimArm<PhantomOmni>& a) {
   return a.plant().true_model().forward_kinematics(a.q()).p;
 }
