@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace antsm::sil {
@@ -322,15 +323,28 @@ double ConsensusRun::best_lag(const CsvTable& t, std::size_t agent) const {
       for (long m = 0; m < kLanes; ++m) {
         add_rows(lag(m), lo(lag(m)), shared_from, sum[static_cast<std::size_t>(m)]);
       }
+      // Two lanes per vector (GCC/Clang vector extension: each lane is its own IEEE sum).
+      using V2 = double __attribute__((vector_size(16)));
+      std::array<V2, kLanes / 2> acc{};
+      for (std::size_t q = 0; q < acc.size(); ++q) {
+        acc[q] = V2{sum[2 * q], sum[2 * q + 1]};
+      }
       for (long r = shared_from; r < shared_to; ++r) {
         for (std::size_t d = 0; d < 3; ++d) {
           const double xr = at(x[d], r);
+          const V2 xv{xr, xr};
           const double* lr = &l[d][static_cast<std::size_t>(r - lag(0))];
-          for (std::size_t m = 0; m < static_cast<std::size_t>(kLanes); ++m) {
-            const double e = xr - lr[m];
-            sum[m] += e * e;
+          for (std::size_t q = 0; q < acc.size(); ++q) {
+            V2 v;
+            std::memcpy(&v, lr + 2 * q, sizeof v);
+            const V2 e = xv - v;
+            acc[q] += e * e;
           }
         }
+      }
+      for (std::size_t q = 0; q < acc.size(); ++q) {
+        sum[2 * q] = acc[q][0];
+        sum[2 * q + 1] = acc[q][1];
       }
       for (long m = 0; m < kLanes; ++m) {
         add_rows(lag(m), shared_to, hi(lag(m)), sum[static_cast<std::size_t>(m)]);
