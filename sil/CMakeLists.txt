@@ -17,6 +17,7 @@ add_library(antsm_sil STATIC
   report/case_report.cpp
   report/csv_table.cpp
   report/metrics.cpp
+  report/phase_lag.cpp
   report/plotter.cpp
   report/report_format.cpp
   report/run_report.cpp

@@ -145,7 +145,7 @@ class Channel {
 
  private:
   struct InFlight {
-    TimeNs arrive;
+    TimeNs arrive = 0;
     Packet<Payload> packet;
   };
 

@@ -5,6 +5,7 @@ add_executable(antsm_component_tests
   test_graph.cpp
   test_network.cpp
   test_metrics.cpp
+  test_phase_lag.cpp
   test_bus_load_report.cpp
   test_loopback_bus.cpp
   test_can_capture.cpp

@@ -3,12 +3,12 @@
 #include "firmware/math/quaternion.hpp"
 #include "firmware/model/phantom_omni.hpp"
 #include "firmware/model/two_link_planar.hpp"
+#include "sil/report/phase_lag.hpp"
 #include "sil/scenario/toml_reader.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 
 namespace antsm::sil {
@@ -257,12 +257,8 @@ void ConsensusRun::finish_agent(std::size_t i, const CsvTable& table, RunResult&
   }
 }
 
-// The lag k (in records, leader ahead for k > 0) that minimises the mean squared distance
-// between the agent's path and the leader's shifted by k, over the rows of the metrics
-// window. Each lag's sum runs over its rows in increasing order, coordinate by coordinate,
-// so the figure does not depend on how the work is grouped: eight neighbouring lags are
-// summed side by side (independent sums, one per vector lane) over the rows they share, and
-// each over its own rows before and after.
+// The best-fit lag of an agent behind the leader over the metrics window, on the record grid
+// (sil/report/phase_lag.hpp), searched from 1 s ahead to 2 s behind.
 double ConsensusRun::best_lag(const CsvTable& t, std::size_t agent) const {
   const std::size_t n = t.row_count();
   if (n < 4) {
@@ -271,17 +267,18 @@ double ConsensusRun::best_lag(const CsvTable& t, std::size_t agent) const {
   const std::size_t cx = t.column(sc_.arms[agent].name + "_x");
   const std::size_t lx = t.column("L_x");
   const double dt = t.at(1, 0) - t.at(0, 0);
-  std::size_t first = 0;
-  while (first < n && t.at(first, 0) < sc_.metrics_from_s) {
-    ++first;
+  LagWindow w;
+  while (w.first < n && t.at(w.first, 0) < sc_.metrics_from_s) {
+    ++w.first;
   }
-  std::size_t last = first;  // the window's rows are [first, last): the time column increases
-  while (last < n && t.at(last, 0) <= sc_.metrics_to_s) {
-    ++last;
+  w.last = w.first;  // the time column increases
+  while (w.last < n && t.at(w.last, 0) <= sc_.metrics_to_s) {
+    ++w.last;
   }
-  // Column by column: the leader's rows r - k of neighbouring lags k are neighbours.
-  std::array<std::vector<double>, 3> x;
-  std::array<std::vector<double>, 3> l;
+  w.max_ahead = std::lround(1.0 / dt);
+  w.max_back = std::lround(2.0 / dt);
+  PathColumns x;
+  PathColumns l;
   for (std::size_t d = 0; d < 3; ++d) {
     x[d].resize(n);
     l[d].resize(n);
@@ -290,83 +287,7 @@ double ConsensusRun::best_lag(const CsvTable& t, std::size_t agent) const {
       l[d][r] = t.at(r, lx + d);
     }
   }
-  const auto sn = static_cast<long>(n);
-  // Rows r of lag k: in the window and with a leader row r - k in the table.
-  const auto lo = [&](long k) { return std::max(static_cast<long>(first), k); };
-  const auto hi = [&](long k) { return std::min(static_cast<long>(last), sn + k); };
-  const auto at = [](const std::vector<double>& v, long i) {
-    return v[static_cast<std::size_t>(i)];
-  };
-  const auto add_rows = [&](long k, long from, long to, double& sum) {
-    for (long r = from; r < to; ++r) {
-      for (std::size_t d = 0; d < 3; ++d) {
-        const double e = at(x[d], r) - at(l[d], r - k);
-        sum += e * e;
-      }
-    }
-  };
-  const auto max_back = std::lround(2.0 / dt);
-  const auto max_ahead = std::lround(1.0 / dt);
-  constexpr long kLanes = 8;
-  double best = 1e300;
-  long best_k = 0;
-  for (long k0 = -max_ahead; k0 <= max_back; k0 += kLanes) {
-    const long lanes = std::min(kLanes, max_back - k0 + 1);
-    // Lane m sums lag k0 + lanes - 1 - m, whose leader row for row r is r - k0 - lanes + 1 + m.
-    const auto lag = [&](long m) { return k0 + lanes - 1 - m; };
-    std::array<double, kLanes> sum{};
-    // lo() and hi() do not decrease with k: the rows every lane has are [lo(largest lag),
-    // hi(smallest lag)).
-    const long shared_from = lo(lag(0));
-    const long shared_to = hi(lag(lanes - 1));
-    if (lanes == kLanes && shared_from < shared_to) {
-      for (long m = 0; m < kLanes; ++m) {
-        add_rows(lag(m), lo(lag(m)), shared_from, sum[static_cast<std::size_t>(m)]);
-      }
-      // Two lanes per vector (GCC/Clang vector extension: each lane is its own IEEE sum).
-      using V2 = double __attribute__((vector_size(16)));
-      std::array<V2, kLanes / 2> acc{};
-      for (std::size_t q = 0; q < acc.size(); ++q) {
-        acc[q] = V2{sum[2 * q], sum[2 * q + 1]};
-      }
-      for (long r = shared_from; r < shared_to; ++r) {
-        for (std::size_t d = 0; d < 3; ++d) {
-          const double xr = at(x[d], r);
-          const V2 xv{xr, xr};
-          const double* lr = &l[d][static_cast<std::size_t>(r - lag(0))];
-          for (std::size_t q = 0; q < acc.size(); ++q) {
-            V2 v;
-            std::memcpy(&v, lr + 2 * q, sizeof v);
-            const V2 e = xv - v;
-            acc[q] += e * e;
-          }
-        }
-      }
-      for (std::size_t q = 0; q < acc.size(); ++q) {
-        sum[2 * q] = acc[q][0];
-        sum[2 * q + 1] = acc[q][1];
-      }
-      for (long m = 0; m < kLanes; ++m) {
-        add_rows(lag(m), shared_to, hi(lag(m)), sum[static_cast<std::size_t>(m)]);
-      }
-    } else {
-      for (long m = 0; m < lanes; ++m) {
-        add_rows(lag(m), lo(lag(m)), hi(lag(m)), sum[static_cast<std::size_t>(m)]);
-      }
-    }
-    for (long m = lanes - 1; m >= 0; --m) {  // in increasing lag: the first minimum wins
-      const long count = hi(lag(m)) - lo(lag(m));
-      if (count <= 0) {
-        continue;
-      }
-      const double mean = sum[static_cast<std::size_t>(m)] / static_cast<double>(count);
-      if (mean < best) {
-        best = mean;
-        best_k = lag(m);
-      }
-    }
-  }
-  return static_cast<double>(best_k) * dt;
+  return static_cast<double>(best_lag_samples(x, l, w)) * dt;
 }
 
 TransitionMetrics ConsensusRun::transition_of(const CsvTable& table, std::size_t agent) const {
