@@ -221,8 +221,18 @@ class CdUkf {
   template <typename F>
   Moments rates(F& f, const Moments& m, const Covariance& v) {
     const SigmaPoints chi = sigma_points(m.x, m.p);
+    // The columns in the order 1..L, 0, 2L..L+1. A lower-triangular factor moves sigma point
+    // 1 + j (and 1 + L + j) in coordinates j and after only, so this order puts every point
+    // that differs from the mean in trailing coordinates alone right next to the mean: a
+    // process model that keeps its work on the leading coordinates (the joint estimator: its
+    // M(q) for X = [q; qd]) does it L + 1 times instead of 2L + 1. Each column is its own
+    // evaluation, so the order does not change any figure.
     SigmaPoints fx;
-    for (int j = 0; j < kPoints; ++j) {
+    for (int j = 1; j <= L; ++j) {
+      fx.col(j) = f(State(chi.col(j)));
+    }
+    fx.col(0) = f(State(chi.col(0)));
+    for (int j = 2 * L; j > L; --j) {
       fx.col(j) = f(State(chi.col(j)));
     }
     if (!fx.allFinite()) {

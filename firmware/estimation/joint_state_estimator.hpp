@@ -15,9 +15,21 @@
 #include "firmware/math/rk4.hpp"
 #include "firmware/model/arm_model.hpp"
 
+#include <bit>
+#include <cstdint>
 #include <utility>
 
 namespace antsm::estimation {
+
+// A model's PositionTerms, or an empty placeholder for models without the split.
+template <typename A>
+struct PositionTermsOf {
+  struct type {};
+};
+template <model::SplitDynamics A>
+struct PositionTermsOf<A> {
+  using type = typename A::PositionTerms;
+};
 
 template <int M>
 struct JointEstimatorConfig {
@@ -110,17 +122,55 @@ class JointStateEstimator {
     return d;
   }
 
-  State rate(const State& x, const JointVector& tau) const {
+  State rate(const State& x, const JointVector& tau) {
     const JointVector q = x.template head<kDof>();
     const JointVector qd = x.template tail<kDof>();
-    const model::DynamicsTerms<kDof> d = model_.dynamics(q, qd);
-    const math::Ldlt<kDof> m(d.inertia);
     State out;
     out.template head<kDof>() = qd;
-    out.template tail<kDof>() =
-        m.ok() ? JointVector(m.solve(tau - d.coriolis_qd - d.gravity)) : JointVector::Zero();
+    if constexpr (model::SplitDynamics<A>) {
+      // The mean and the 2 kDof sigma points along the velocity directions share one q (a
+      // lower-triangular factor moves those in qd only), and the filter evaluates them one
+      // after the other (cd_ukf.hpp): M(q), G(q), the factorisation of M and the sines and
+      // cosines are computed once per distinct q, L + 1 times instead of 2 L + 1 per
+      // stage. The key is q's bits, so the figures are those of dynamics(q, qd).
+      if (!position_.holds(q)) {
+        position_.q = q;
+        model_.position_terms(q, position_.terms);
+        position_.m.compute(position_.terms.inertia);
+        position_.valid = true;
+      }
+      const JointVector rhs =
+          tau - model_.coriolis_qd(position_.terms, qd) - position_.terms.gravity;
+      out.template tail<kDof>() =
+          position_.m.ok() ? JointVector(position_.m.solve(rhs)) : JointVector::Zero();
+    } else {
+      const model::DynamicsTerms<kDof> d = model_.dynamics(q, qd);
+      const math::Ldlt<kDof> m(d.inertia);
+      out.template tail<kDof>() =
+          m.ok() ? JointVector(m.solve(tau - d.coriolis_qd - d.gravity)) : JointVector::Zero();
+    }
     return out;
   }
+
+  // The position half of the last q the process model saw (SplitDynamics models).
+  struct PositionCache {
+    JointVector q = JointVector::Zero();
+    typename PositionTermsOf<A>::type terms{};
+    math::Ldlt<kDof> m{Mat<double, kDof, kDof>::Identity()};
+    bool valid = false;
+    // Held for these very bits (-0.0 is not +0.0 here: a sine keeps the sign of its zero).
+    bool holds(const JointVector& x) const {
+      if (!valid) {
+        return false;
+      }
+      for (int k = 0; k < kDof; ++k) {
+        if (std::bit_cast<std::uint64_t>(x(k)) != std::bit_cast<std::uint64_t>(q(k))) {
+          return false;
+        }
+      }
+      return true;
+    }
+  };
 
   A model_;
   Config config_;
@@ -129,6 +179,7 @@ class JointStateEstimator {
   Mat<double, kL, kL> v_;
   InverseWishartEstimator<kDof> r_estimator_;
   InverseWishartEstimator<kL> v_estimator_;
+  PositionCache position_{};
   std::uint32_t rejected_ = 0;
   bool started_ = false;
 };

@@ -16,7 +16,11 @@ class Ldlt {
   using Matrix = Mat<double, N, N>;
   using Vector = Vec<double, N>;
 
-  explicit Ldlt(const Matrix& a) {
+  explicit Ldlt(const Matrix& a) { compute(a); }
+
+  // Factorises a in place (an object kept between calls is reused). Every entry a use reads
+  // (the strictly lower triangle of L, D, 1/D) is written before it is read.
+  void compute(const Matrix& a) {
     for (int j = 0; j < N; ++j) {
       double d = a(j, j);
       for (int k = 0; k < j; ++k) {

@@ -43,4 +43,18 @@ concept ArmModel = requires(const A& arm, const typename A::JointVector& q) {
   { arm.limits() } -> std::convertible_to<JointLimits<A::kDof>>;
 };
 
+// A model whose dynamics() comes in two halves: position_terms(q, t) fills t with everything
+// that depends on q alone (M(q), G(q), the coefficients of C(q, .)), and coriolis_qd(t, qd)
+// = C(q, qd) qd. dynamics(q, qd) is {t.inertia, coriolis_qd(t, qd), t.gravity} to the bit, so
+// a caller that evaluates many velocities at one position (the sigma points of the joint
+// estimator) may compute the first half once.
+template <typename A>
+concept SplitDynamics = ArmModel<A> &&
+    requires(const A& arm, const typename A::JointVector& q, typename A::PositionTerms& t) {
+  arm.position_terms(q, t);
+  { t.inertia } -> std::convertible_to<typename A::JointMatrix>;
+  { t.gravity } -> std::convertible_to<typename A::JointVector>;
+  { arm.coriolis_qd(t, q) } -> std::convertible_to<typename A::JointVector>;
+};
+
 }  // namespace antsm::model

@@ -132,7 +132,8 @@ PhantomOmni::JointVector PhantomOmni::gravity(const JointVector& q) const {
   return {0.0, p_.theta5 * p_.g * c2 + p_.theta6 * p_.g * c23, p_.theta6 * p_.g * c23};
 }
 
-DynamicsTerms<3> PhantomOmni::dynamics(const JointVector& q, const JointVector& qd) const {
+void PhantomOmni::position_part(const JointVector& q, JointMatrix& inertia, JointVector& gravity,
+                                double& a1, double& a2, double& a3) const {
   const double s2 = std::sin(q(1));
   const double c2 = std::cos(q(1));
   const double s3 = std::sin(q(2));
@@ -140,18 +141,34 @@ DynamicsTerms<3> PhantomOmni::dynamics(const JointVector& q, const JointVector& 
   const double s23 = s2 * c3 + c2 * s3;
   const double c23 = c2 * c3 - s2 * s3;
   const double s2_23 = s2 * c23 + c2 * s23;  // sin(2 q2 + q3)
-  DynamicsTerms<3> t;
   const double h11 =
       p_.theta1 + p_.theta2 * c2 * c2 + p_.theta3 * c23 * c23 + 2.0 * p_.theta4 * c2 * c23;
   const double h22 = p_.theta2 + p_.theta3 + 2.0 * p_.theta4 * c3;
   const double h23 = p_.theta3 + p_.theta4 * c3;
-  t.inertia << h11, 0.0, 0.0, 0.0, h22, h23, 0.0, h23, p_.theta3;
-  const double a1 = p_.theta2 * c2 * s2 + p_.theta3 * c23 * s23 + p_.theta4 * s2_23;
-  const double a2 = p_.theta3 * c23 * s23 + p_.theta4 * c2 * s23;
-  const double a3 = p_.theta4 * s3;
-  t.coriolis_qd = omni_coriolis(a1, a2, a3, qd) * qd;
-  t.gravity << 0.0, p_.theta5 * p_.g * c2 + p_.theta6 * p_.g * c23, p_.theta6 * p_.g * c23;
-  return t;
+  inertia << h11, 0.0, 0.0, 0.0, h22, h23, 0.0, h23, p_.theta3;
+  a1 = p_.theta2 * c2 * s2 + p_.theta3 * c23 * s23 + p_.theta4 * s2_23;
+  a2 = p_.theta3 * c23 * s23 + p_.theta4 * c2 * s23;
+  a3 = p_.theta4 * s3;
+  gravity << 0.0, p_.theta5 * p_.g * c2 + p_.theta6 * p_.g * c23, p_.theta6 * p_.g * c23;
+}
+
+void PhantomOmni::position_terms(const JointVector& q, PositionTerms& t) const {
+  position_part(q, t.inertia, t.gravity, t.a1, t.a2, t.a3);
+}
+
+PhantomOmni::JointVector PhantomOmni::coriolis_qd(const PositionTerms& t,
+                                                  const JointVector& qd) const {
+  return omni_coriolis(t.a1, t.a2, t.a3, qd) * qd;
+}
+
+DynamicsTerms<3> PhantomOmni::dynamics(const JointVector& q, const JointVector& qd) const {
+  DynamicsTerms<3> d;
+  double a1 = 0.0;
+  double a2 = 0.0;
+  double a3 = 0.0;
+  position_part(q, d.inertia, d.gravity, a1, a2, a3);
+  d.coriolis_qd = omni_coriolis(a1, a2, a3, qd) * qd;
+  return d;
 }
 
 double PhantomOmni::potential_energy(const JointVector& q) const {

@@ -63,8 +63,21 @@ class PhantomOmni {
   JointVector gravity(const JointVector& q) const;
 
   // inertia(q), coriolis(q, qd) qd and gravity(q) with shared trigonometry (4 sin/cos pairs
-  // instead of 14 calls): the form the plant and the controllers evaluate.
+  // instead of 14 calls): the form the plant and the controllers evaluate. It is
+  // {t.inertia, coriolis_qd(t, qd), t.gravity} with t from position_terms(q, t)
+  // (SplitDynamics).
   DynamicsTerms<3> dynamics(const JointVector& q, const JointVector& qd) const;
+
+  // What dynamics() needs of q alone: M(q), G(q) and a1, a2, a3 of C(q, .).
+  struct PositionTerms {
+    JointMatrix inertia;
+    JointVector gravity;
+    double a1 = 0.0;
+    double a2 = 0.0;
+    double a3 = 0.0;
+  };
+  void position_terms(const JointVector& q, PositionTerms& t) const;
+  JointVector coriolis_qd(const PositionTerms& t, const JointVector& qd) const;
 
   // U(q) = g (theta5 s2 + theta6 s23), whose gradient is gravity().
   double potential_energy(const JointVector& q) const;
@@ -73,6 +86,10 @@ class PhantomOmni {
   static JointLimits<3> limits();
 
  private:
+  // The position half, written where the caller wants it (dynamics() fills its result).
+  void position_part(const JointVector& q, JointMatrix& inertia, JointVector& gravity, double& a1,
+                     double& a2, double& a3) const;
+
   OmniParameters p_{};
 };
 

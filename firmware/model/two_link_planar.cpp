@@ -78,28 +78,52 @@ TwoLinkPlanar::JointVector TwoLinkPlanar::gravity(const JointVector& q) const {
           p_.m2 * p_.lc2 * p_.g * c12};
 }
 
-// inertia(), coriolis() and gravity() in one: the same expressions, each sine and cosine
-// evaluated once (sin q2 and cos q2 in one sincos).
-DynamicsTerms<2> TwoLinkPlanar::dynamics(const JointVector& q, const JointVector& qd) const {
+namespace {
+
+// C(q, qd) qd from the coefficient c = m2 l1 lc2 sin q2 of coriolis().
+Vec<double, 2> two_link_coriolis_qd(double c, const Vec<double, 2>& qd) {
+  Mat<double, 2, 2> cm;
+  cm << -c * qd(1), -c * (qd(0) + qd(1)),  //
+      c * qd(0), 0.0;
+  return cm * qd;
+}
+
+}  // namespace
+
+// inertia(), gravity() and the coefficient of coriolis() in one: the same expressions, each
+// sine and cosine evaluated once (sin q2 and cos q2 in one sincos).
+void TwoLinkPlanar::position_part(const JointVector& q, JointMatrix& inertia, JointVector& gravity,
+                                  double& c) const {
   const double c2 = std::cos(q(1));
   const double s2 = std::sin(q(1));
   const double c1 = std::cos(q(0));
   const double c12 = std::cos(q(0) + q(1));
-  DynamicsTerms<2> t;
   const double m11 = p_.m1 * p_.lc1 * p_.lc1 +
                      p_.m2 * (p_.l1 * p_.l1 + p_.lc2 * p_.lc2 + 2.0 * p_.l1 * p_.lc2 * c2) + p_.i1 +
                      p_.i2;
   const double m12 = p_.m2 * (p_.lc2 * p_.lc2 + p_.l1 * p_.lc2 * c2) + p_.i2;
   const double m22 = p_.m2 * p_.lc2 * p_.lc2 + p_.i2;
-  t.inertia << m11, m12, m12, m22;
-  const double c = p_.m2 * p_.l1 * p_.lc2 * s2;
-  JointMatrix cm;
-  cm << -c * qd(1), -c * (qd(0) + qd(1)),  //
-      c * qd(0), 0.0;
-  t.coriolis_qd = cm * qd;
-  t.gravity << (p_.m1 * p_.lc1 + p_.m2 * p_.l1) * p_.g * c1 + p_.m2 * p_.lc2 * p_.g * c12,
+  inertia << m11, m12, m12, m22;
+  c = p_.m2 * p_.l1 * p_.lc2 * s2;
+  gravity << (p_.m1 * p_.lc1 + p_.m2 * p_.l1) * p_.g * c1 + p_.m2 * p_.lc2 * p_.g * c12,
       p_.m2 * p_.lc2 * p_.g * c12;
-  return t;
+}
+
+void TwoLinkPlanar::position_terms(const JointVector& q, PositionTerms& t) const {
+  position_part(q, t.inertia, t.gravity, t.c);
+}
+
+TwoLinkPlanar::JointVector TwoLinkPlanar::coriolis_qd(const PositionTerms& t,
+                                                      const JointVector& qd) const {
+  return two_link_coriolis_qd(t.c, qd);
+}
+
+DynamicsTerms<2> TwoLinkPlanar::dynamics(const JointVector& q, const JointVector& qd) const {
+  DynamicsTerms<2> d;
+  double c = 0.0;
+  position_part(q, d.inertia, d.gravity, c);
+  d.coriolis_qd = two_link_coriolis_qd(c, qd);
+  return d;
 }
 
 double TwoLinkPlanar::potential_energy(const JointVector& q) const {

@@ -50,6 +50,16 @@ class TwoLinkPlanar {
   JointVector gravity(const JointVector& q) const;
   // inertia, coriolis * qd and gravity together.
   DynamicsTerms<2> dynamics(const JointVector& q, const JointVector& qd) const;
+
+  // dynamics() in two halves (SplitDynamics): position_terms(q, t) fills M(q), G(q) and the
+  // coefficient c = m2 l1 lc2 sin q2 of C(q, .); coriolis_qd(t, qd) = C(q, qd) qd.
+  struct PositionTerms {
+    JointMatrix inertia;
+    JointVector gravity;
+    double c = 0.0;
+  };
+  void position_terms(const JointVector& q, PositionTerms& t) const;
+  JointVector coriolis_qd(const PositionTerms& t, const JointVector& qd) const;
   // U = (m1 lc1 + m2 l1) g s1 + m2 lc2 g s12, whose gradient is gravity().
   double potential_energy(const JointVector& q) const;
 
@@ -57,6 +67,10 @@ class TwoLinkPlanar {
   static JointLimits<2> limits();
 
  private:
+  // The position half, written where the caller wants it (dynamics() fills its result).
+  void position_part(const JointVector& q, JointMatrix& inertia, JointVector& gravity,
+                     double& c) const;
+
   TwoLinkParameters p_{};
 };
 

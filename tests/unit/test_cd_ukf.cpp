@@ -252,5 +252,64 @@ TEST(JointStateEstimator, OmniVelocityBeatsDifferentiationAndLearnsTheNoise) {
   EXPECT_EQ(est.filter().counters().covariance_resets, 0U);
 }
 
+// The Omni without its SplitDynamics half: the estimator then evaluates dynamics(q, qd) at
+// every sigma point, with nothing kept between them.
+class UnsplitOmni {
+ public:
+  static constexpr int kDof = 3;
+  using JointVector = model::PhantomOmni::JointVector;
+  using JointMatrix = model::PhantomOmni::JointMatrix;
+  model::DhTable<3> dh_table() const { return o_.dh_table(); }
+  model::Pose forward_kinematics(const JointVector& q) const { return o_.forward_kinematics(q); }
+  Mat<double, 6, 3> geometric_jacobian(const JointVector& q) const {
+    return o_.geometric_jacobian(q);
+  }
+  Mat<double, 6, 3> geometric_jacobian_derivative(const JointVector& q,
+                                                  const JointVector& qd) const {
+    return o_.geometric_jacobian_derivative(q, qd);
+  }
+  JointMatrix inertia(const JointVector& q) const { return o_.inertia(q); }
+  JointMatrix coriolis(const JointVector& q, const JointVector& qd) const {
+    return o_.coriolis(q, qd);
+  }
+  JointVector gravity(const JointVector& q) const { return o_.gravity(q); }
+  model::DynamicsTerms<3> dynamics(const JointVector& q, const JointVector& qd) const {
+    return o_.dynamics(q, qd);
+  }
+  double potential_energy(const JointVector& q) const { return o_.potential_energy(q); }
+  model::JointLimits<3> limits() const { return model::PhantomOmni::limits(); }
+
+ private:
+  model::PhantomOmni o_;
+};
+static_assert(model::SplitDynamics<model::PhantomOmni>);
+static_assert(model::ArmModel<UnsplitOmni> && !model::SplitDynamics<UnsplitOmni>);
+
+TEST(JointStateEstimator, KeepingThePositionTermsChangesNoBit) {
+  // The estimator keeps M(q), G(q) and their factorisation between sigma points with the same
+  // q. Against the same filter that evaluates dynamics(q, qd) at every point, over 2000
+  // periods of noisy angles and a varying torque (two RK4 sub-steps, adaptive R and V): the
+  // means, covariances and noise estimates are equal to the last bit.
+  JointEstimatorConfig<3> c;
+  c.substeps = 2;
+  c.adapt_process_noise = true;
+  c.process_intensity << 1e-6, 1e-6, 1e-6, 1e-2, 1e-2, 1e-2;
+  JointStateEstimator<model::PhantomOmni> kept(model::PhantomOmni(), c);
+  JointStateEstimator<UnsplitOmni> plain(UnsplitOmni(), c);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 0.01);
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * 1e-3;
+    const Vec3 q(0.3 * std::sin(t), 0.6 + 0.2 * std::cos(2.0 * t), -1.0 + 0.3 * std::sin(3.0 * t));
+    const Vec3 y = q + Vec3(n(rng), n(rng), n(rng));
+    const Vec3 tau(0.02 * std::sin(2.0 * t), 0.1 + 0.03 * std::sin(3.0 * t), 0.05 * std::cos(t));
+    ASSERT_EQ(kept.step(y, tau), plain.step(y, tau)) << "period " << k;
+    ASSERT_EQ(kept.filter().mean(), plain.filter().mean()) << "period " << k;
+    ASSERT_EQ(kept.filter().covariance(), plain.filter().covariance()) << "period " << k;
+  }
+  EXPECT_EQ(kept.measurement_variance(), plain.measurement_variance());
+  EXPECT_EQ(kept.process_intensity(), plain.process_intensity());
+}
+
 }  // namespace
 }  // namespace antsm::estimation
