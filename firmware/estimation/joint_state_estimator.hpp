@@ -22,9 +22,10 @@
 namespace antsm::estimation {
 
 // A model's PositionTerms, or an empty placeholder for models without the split.
+struct NoPositionTerms {};
 template <typename A>
 struct PositionTermsOf {
-  struct type {};
+  using type = NoPositionTerms;
 };
 template <model::SplitDynamics A>
 struct PositionTermsOf<A> {

@@ -156,8 +156,7 @@ void PhantomOmni::position_terms(const JointVector& q, PositionTerms& t) const {
   position_part(q, t.inertia, t.gravity, t.a1, t.a2, t.a3);
 }
 
-PhantomOmni::JointVector PhantomOmni::coriolis_qd(const PositionTerms& t,
-                                                  const JointVector& qd) const {
+PhantomOmni::JointVector PhantomOmni::coriolis_qd(const PositionTerms& t, const JointVector& qd) {
   return omni_coriolis(t.a1, t.a2, t.a3, qd) * qd;
 }
 

@@ -77,7 +77,7 @@ class PhantomOmni {
     double a3 = 0.0;
   };
   void position_terms(const JointVector& q, PositionTerms& t) const;
-  JointVector coriolis_qd(const PositionTerms& t, const JointVector& qd) const;
+  static JointVector coriolis_qd(const PositionTerms& t, const JointVector& qd);
 
   // U(q) = g (theta5 s2 + theta6 s23), whose gradient is gravity().
   double potential_energy(const JointVector& q) const;

@@ -114,7 +114,7 @@ void TwoLinkPlanar::position_terms(const JointVector& q, PositionTerms& t) const
 }
 
 TwoLinkPlanar::JointVector TwoLinkPlanar::coriolis_qd(const PositionTerms& t,
-                                                      const JointVector& qd) const {
+                                                      const JointVector& qd) {
   return two_link_coriolis_qd(t.c, qd);
 }
 

@@ -59,7 +59,7 @@ class TwoLinkPlanar {
     double c = 0.0;
   };
   void position_terms(const JointVector& q, PositionTerms& t) const;
-  JointVector coriolis_qd(const PositionTerms& t, const JointVector& qd) const;
+  static JointVector coriolis_qd(const PositionTerms& t, const JointVector& qd);
   // U = (m1 lc1 + m2 l1) g s1 + m2 lc2 g s12, whose gradient is gravity().
   double potential_energy(const JointVector& q) const;
 
