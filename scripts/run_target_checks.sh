@@ -53,7 +53,7 @@ stage "build host step counts" cmake --build --preset host-release -j "$jobs" --
 mkdir -p "$out"
 
 # The arm controller, one image per law role (toolchain/images/arm_image.hpp).
-roles=(consensus teleop-master teleop-slave smms-leader smms-follower)
+roles=(consensus consensus-ukf teleop-master teleop-slave smms-leader smms-follower)
 arms=()
 for r in "${roles[@]}"; do arms+=("$m7/toolchain/arm-controller-$r.elf"); done
 joint="$m4/toolchain/joint-board.elf"

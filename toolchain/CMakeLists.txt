@@ -45,7 +45,7 @@ endfunction()
 
 if(ANTSM_TARGET_BOARD STREQUAL "mps2-an500")
   # The arm controller, one image per law role of the thesis (images/arm_image.hpp).
-  foreach(role consensus teleop_master teleop_slave smms_leader smms_follower)
+  foreach(role consensus consensus_ukf teleop_master teleop_slave smms_leader smms_follower)
     string(REPLACE "_" "-" image "${role}")
     antsm_add_target_image(arm-controller-${image} SOURCES images/arm_controller_${role}.cpp)
   endforeach()
