@@ -63,28 +63,23 @@ TEST(MujocoPlant, ModelsStepWithRk4AtTheSilPhysicsStep) {
 // angles agree to kReleaseAngleTolerance (mujoco_arm.hpp; measured: 8e-15 rad on the Omni,
 // 9e-16 rad on the 2-link arm), while the arm has travelled more than a radian. A 0.1 % change
 // of one mass in the MJCF moves the Omni's trajectory by 4e-3 rad.
-void report(const ReleaseAgreement& r) {
+template <typename A>
+void expect_release_agrees() {
+  const ReleaseAgreement r = zero_torque_release<A>(release_pose<A>(), 2.0);
   std::cout << "  largest difference over 2 s: " << r.max_angle_difference_rad << " rad, "
             << r.max_rate_difference_radps << " rad/s; largest joint travel "
             << r.final_angle_travel_rad << " rad\n";
+  EXPECT_LE(r.max_angle_difference_rad, kReleaseAngleTolerance);
+  EXPECT_LE(r.max_rate_difference_radps, kReleaseRateTolerance);
+  EXPECT_GT(r.final_angle_travel_rad, 1.0);
 }
 
 TEST(MujocoPlant, OmniZeroTorqueReleaseAgreesAfterTwoSeconds) {
-  const ReleaseAgreement r =
-      zero_torque_release<model::PhantomOmni>(release_pose<model::PhantomOmni>(), 2.0);
-  report(r);
-  EXPECT_LE(r.max_angle_difference_rad, kReleaseAngleTolerance);
-  EXPECT_LE(r.max_rate_difference_radps, kReleaseRateTolerance);
-  EXPECT_GT(r.final_angle_travel_rad, 1.0);
+  expect_release_agrees<model::PhantomOmni>();
 }
 
 TEST(MujocoPlant, TwoLinkZeroTorqueReleaseAgreesAfterTwoSeconds) {
-  const ReleaseAgreement r =
-      zero_torque_release<model::TwoLinkPlanar>(release_pose<model::TwoLinkPlanar>(), 2.0);
-  report(r);
-  EXPECT_LE(r.max_angle_difference_rad, kReleaseAngleTolerance);
-  EXPECT_LE(r.max_rate_difference_radps, kReleaseRateTolerance);
-  EXPECT_GT(r.final_angle_travel_rad, 1.0);
+  expect_release_agrees<model::TwoLinkPlanar>();
 }
 
 }  // namespace

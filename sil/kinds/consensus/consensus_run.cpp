@@ -7,7 +7,6 @@
 #include "sil/scenario/toml_reader.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <stdexcept>
 
