@@ -1,5 +1,11 @@
 cmake_minimum_required(VERSION 3.25)
-project(antsm VERSION 0.1.0 DESCRIPTION "Networked manipulator and teleoperation firmware with a SIL harness"
+# The version is written once, in the firmware (the devices report it in 0x100A).
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/firmware/node/firmware_version.hpp" _antsm_version_line
+     REGEX "kFirmwareVersion = \"[0-9]+\\.[0-9]+\\.[0-9]+\"")
+if(NOT _antsm_version_line MATCHES "\"([0-9]+\\.[0-9]+\\.[0-9]+)\"")
+  message(FATAL_ERROR "firmware/node/firmware_version.hpp: no kFirmwareVersion = \"X.Y.Z\" line")
+endif()
+project(antsm VERSION ${CMAKE_MATCH_1} DESCRIPTION "Networked manipulator and teleoperation firmware with a SIL harness"
         LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)

@@ -9,6 +9,7 @@ configure_file(common/source_dir.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/s
 
 add_library(antsm_sil STATIC
   "${CMAKE_CURRENT_BINARY_DIR}/generated/source_dir.cpp"
+  canopen/eds.cpp
   net/delay_model.cpp
   net/gilbert_elliott.cpp
   net/graph.cpp

@@ -73,3 +73,12 @@ endif()
 # House rules of DESIGN.md that a compiler does not check.
 add_test(NAME firmware_layering COMMAND "${PROJECT_SOURCE_DIR}/scripts/check_layers.sh" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(firmware_layering PROPERTIES LABELS "unit")
+
+# The committed EDS files and the README's object tables are what the devices' tables
+# generate (CiA 306; sil/canopen/eds.hpp).
+if(TARGET antsm)
+  add_test(NAME canopen_eds_current
+           COMMAND python3 "${PROJECT_SOURCE_DIR}/scripts/check_eds.py" --antsm $<TARGET_FILE:antsm>
+                   --root "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(canopen_eds_current PROPERTIES LABELS "unit")
+endif()

@@ -1,42 +1,23 @@
 // The joint-board node application (one per joint): a CANopen slave with the NMT state
-// machine, heartbeat producer, expedited SDO server over its dictionary
-// (joint_board_dictionary.hpp), EMCY producer and a CiA 402 drive in cyclic synchronous
-// torque mode. A plain object: the caller delivers frames (on_frame) and time (on_tick);
-// it owns no thread and no socket, so it runs unchanged in the SIL, on vcan0 and on the MCU.
-//
-// The board's fast loop (its current-loop interrupt, typically 10-20 kHz) calls on_sample():
-// the encoder is read there and the velocity is the difference of the last two samples over
-// their interval, optionally low-passed with the time constant 0x2111. Without a fast loop
-// the SYNC handler reads the encoder itself and differences over the cycle period 0x1006.
-// A joint with a velocity sensor (hal::JointVelocitySensor) reports that instead.
-// One control period, on each SYNC (0x080), in NMT operational:
-//   1. take the angle and velocity (of the latest fast-loop sample, or sampled now);
-//   2. send the feedback TPDO (position 0x6064, velocity 0x2110, statusword 0x6041);
-//   3. watchdog: if no valid command arrived for 0x2120 SYNC periods while operation is
-//      enabled, the drive faults (EMCY 0x8250 RPDO timeout) and applies its reaction
-//      0x2121: torque off, or a viscous brake tau = -b q_dot capped at 0x2123; the fault is
-//      latched until a fault reset (controlword bit 7 rising edge); on_tick applies the same
-//      limit in time, (0x2120 + 1) cycle periods, so a master that stops sending SYNC
-//      cannot leave a torque applied (torque off there: no SYNC, no velocity for a brake);
-//   4. apply the torque (with a synchronous RPDO, 0x1400 sub 2 <= 240: the target received
-//      in the previous period; event-driven, 254/255: each target as it arrives, with the
-//      angle of the last SYNC for the guard): the target 0x6071 (per mille of 0x6076) clipped to
-//      0x6072 in operation enabled, zero otherwise; the position guard 0x607D removes any torque
-//      that drives the joint further past a software limit and sends EMCY 0x8612 once per excursion
-//      (statusword bit 11 while outside).
-// Leaving NMT operational removes the torque, clears the target and disables the drive
-// (switch on disabled, as 0x6007 option 2), so a restart needs the enable sequence again.
-// Invalid frames are counted and ignored: wrong DLC or out-of-range torques in the command
-// PDO (a missing command then shows as a watchdog expiry), malformed NMT, short SDO.
+// machine, heartbeat producer, SDO server (expedited and segmented) over its dictionary
+// (joint_board_dictionary.hpp) with the board's rules between objects
+// (joint_board_access.hpp), EMCY producer with the error history (joint_board_errors.hpp),
+// and a CiA 402 drive in cyclic synchronous torque mode with its velocity estimate
+// (joint_velocity.hpp). A plain object: the caller delivers frames (on_frame), time
+// (on_tick) and the fast loop's samples (on_sample); it owns no thread and no socket, so it
+// runs unchanged in the SIL, on vcan0 and on the MCU. What it does in each control period,
+// its watchdog, reactions and limits: firmware/node/README.md.
 // Parameters are read through typed keys into JointBoardParameters
 // (joint_board_parameters.hpp), again whenever the dictionary's revision moves; the process
 // data are published through slots found once. Neither path searches the dictionary.
-// Single precision (the board is a Cortex-M4F).
 #pragma once
 
+#include "firmware/node/joint_board_access.hpp"
 #include "firmware/node/joint_board_dictionary.hpp"
+#include "firmware/node/joint_board_errors.hpp"
 #include "firmware/node/joint_board_parameters.hpp"
 #include "firmware/node/joint_board_process_data.hpp"
+#include "firmware/node/joint_velocity.hpp"
 #include "firmware/protocol/cia402_power.hpp"
 #include "firmware/protocol/emcy.hpp"
 #include "firmware/protocol/heartbeat.hpp"
@@ -51,16 +32,6 @@
 
 namespace antsm::node {
 
-struct JointBoardCounters {
-  std::uint32_t syncs = 0;
-  std::uint32_t commands = 0;
-  std::uint32_t rejected_commands = 0;  // wrong DLC or torque out of range
-  std::uint32_t watchdog_expiries = 0;
-  std::uint32_t limit_events = 0;
-  std::uint32_t tx_failures = 0;  // the bus refused a frame (mailboxes full, bus off)
-  std::uint32_t emcy_sent = 0;
-};
-
 template <hal::CanBus Bus, hal::JointIo Io>
 class JointBoard {
  public:
@@ -69,12 +40,12 @@ class JointBoard {
         io_(io),
         nmt_(node_id),
         sdo_(node_id),
-        od_(sealed_dictionary(node_id, d)),
+        od_(sealed_joint_board_dictionary(node_id, d)),
         pdo_(find_joint_board_process_data(od_)),
         params_(read_joint_board_parameters(od_)),
         params_revision_(od_.revision()),
         dictionary_ok_(protocol::valid_node_id(node_id) && od_.ok() && pdo_.valid() &&
-                       params_.complete) {}
+                       params_.complete && joint_board_set_up_valid(d)) {}
 
   // Power-on or reset: self-test, boot-up message, pre-operational. A failed self-test (bad
   // node-ID or dictionary) keeps the drive in not-ready-to-switch-on and the torque off.
@@ -91,8 +62,9 @@ class JointBoard {
     heartbeat_.set_period_ms(params_.heartbeat_ms);
     heartbeat_.due(now);  // the boot-up message counts as the first heartbeat
     periods_without_command_ = 0;
+    syncs_since_feedback_ = 0;
     last_counts_valid_ = false;
-    sample_valid_ = false;
+    velocity_.reset();
     publish_statusword();
   }
 
@@ -113,23 +85,22 @@ class JointBoard {
     if (f.extended || f.remote) {
       return;
     }
-    if (f.id == protocol::kCobSync && nmt_.pdo_allowed()) {
+    if (f.id == params_.sync_cob_id && nmt_.pdo_allowed()) {
       on_sync(now);
       return;
     }
-    if (f.id == params_.rpdo_cob_id && nmt_.pdo_allowed()) {
+    if (f.id == params_.rpdo_cob_id && params_.rpdo_active && nmt_.pdo_allowed()) {
       on_command(f, now);
       return;
     }
     if (nmt_.sdo_allowed()) {
-      const bool writable = !power_.torque_enabled();
-      if (const auto r = sdo_.handle(f, od_, writable)) {
+      if (const auto r = sdo_.handle(f, od_, Access{this}, now)) {
         send(*r);
       }
       refresh();
       // A write may have lowered a limit (0x6072, 0x2123, 0x6076) under the torque applied
       // now, e.g. the watchdog's brake: limits take effect at once, not at the next SYNC.
-      if (writable && applied_nm_ != 0.0F && last_counts_valid_) {
+      if (!power_.torque_enabled() && applied_nm_ != 0.0F && last_counts_valid_) {
         apply_torque(last_counts_, now);
       }
     }
@@ -143,6 +114,9 @@ class JointBoard {
     heartbeat_.set_period_ms(params_.heartbeat_ms);
     if (heartbeat_.due(now)) {
       send(protocol::heartbeat_frame(nmt_.node_id(), nmt_.state()));
+    }
+    if (const auto a = sdo_.poll(now)) {
+      send(*a);
     }
     const TimeNs allowed = params_.watchdog_ns;
     if (power_.torque_enabled() && now - last_command_ns_ > allowed) {
@@ -162,17 +136,7 @@ class JointBoard {
   // The fast loop: samples the encoder and updates the velocity estimate.
   void on_sample(TimeNs now) {
     refresh();
-    const std::int32_t counts = io_.encoder_counts();
-    if (sample_valid_ && now > sample_ns_) {
-      const float dt = static_cast<float>(now - sample_ns_) * 1e-9F;
-      const float raw =
-          static_cast<float>(count_delta(counts, sample_counts_)) * params_.counts_to_rad / dt;
-      const float tau = params_.velocity_filter_s;
-      velocity_ = tau > 0.0F ? velocity_ + (dt / (tau + dt)) * (raw - velocity_) : raw;
-    }
-    sample_counts_ = counts;
-    sample_ns_ = now;
-    sample_valid_ = true;
+    velocity_.sample(io_.encoder_counts(), now, params_.counts_to_rad, params_.velocity_filter_s);
     measured_velocity();
   }
 
@@ -182,19 +146,32 @@ class JointBoard {
   const JointBoardDictionary& dictionary() const { return od_; }
   JointBoardDictionary& dictionary() { return od_; }
   float applied_torque_nm() const { return applied_nm_; }
-  float velocity_rad_s() const { return velocity_; }
+  float velocity_rad_s() const { return velocity_.rad_s(); }
 
  private:
-  // Sealed, so the slots found in it stay where they point. A failed build shows in ok(); a
-  // bad node-ID fails the self-test first and leaves the dictionary empty (every read 0).
-  static JointBoardDictionary sealed_dictionary(std::uint8_t node_id, const JointBoardDefaults& d) {
-    JointBoardDictionary od;
-    if (protocol::valid_node_id(node_id)) {
-      build_joint_board_dictionary(od, d);
+  // What a client's write changes elsewhere (joint_board_access.hpp); writing 0 to
+  // 0x1003:00 deletes the history.
+  void after_write(const protocol::OdEntry& e) {
+    if (e.index == od::kPreDefinedErrors) {
+      clear_error_history(od_, pdo_);
+    } else if (e.index == od::kControlword) {
+      on_controlword(static_cast<std::uint16_t>(e.value));
+      publish_statusword();
     }
-    od.seal();
-    return od;
+    follow_write(od_, e);
   }
+  // The board's say on a client's reads and writes (joint_board_access.hpp).
+  struct Access {
+    JointBoard* board;
+    OdResult may_read(const protocol::OdEntry& e) const {
+      return joint_board_may_read(board->od_, e);
+    }
+    OdResult may_write(const protocol::OdEntry& e, std::int64_t v) const {
+      return joint_board_may_write(board->od_, e, v, board->power_.torque_enabled());
+    }
+    void written(const protocol::OdEntry& e) const { board->after_write(e); }
+  };
+
   // Any write but the board's own process data moves the revision: only then are the
   // parameters read again, so a write takes effect at the next use without a search per use.
   void refresh() {
@@ -207,17 +184,11 @@ class JointBoard {
   void measured_velocity() {
     if constexpr (hal::JointVelocitySensor<Io>) {
       if (io_.velocity_valid()) {
-        const float v = io_.velocity_rad_s();
-        velocity_ = std::isfinite(v) ? v : 0.0F;
+        velocity_.measured(io_.velocity_rad_s());
       }
     }
   }
 
-  // The hardware counter wraps: the difference of two readings is taken modulo 2^32.
-  static std::int32_t count_delta(std::int32_t now, std::int32_t before) {
-    return static_cast<std::int32_t>(static_cast<std::uint32_t>(now) -
-                                     static_cast<std::uint32_t>(before));
-  }
   void on_command(const hal::Frame& f, TimeNs now) {
     const auto d = protocol::decode_command(f, f.id, params_.max_torque_permille);
     if (d.error != protocol::PdoError::kNone) {
@@ -231,7 +202,7 @@ class JointBoard {
     // through is not stored there, and the previous target stays.
     od_.publish(pdo_.target_torque, d.command.torque_permille[params_.command_slot]);
     od_.publish(pdo_.controlword, d.command.controlword);
-    power_.on_controlword(d.command.controlword);
+    on_controlword(d.command.controlword);
     // Event-driven targets act at once; so does a controlword that leaves operation enabled
     // (disable operation, shutdown, quick stop), whatever the transmission type.
     // Without an angle from a SYNC yet, the position guard cannot judge: torque off.
@@ -244,6 +215,16 @@ class JointBoard {
     publish_statusword();
   }
 
+  // From the command PDO or an SDO write of 0x6040 (allowed in every state: a command, not
+  // a parameter).
+  void on_controlword(std::uint16_t cw) {
+    const bool faulted = power_.state() == protocol::PowerState::kFault;
+    power_.on_controlword(cw);
+    if (faulted && power_.state() != protocol::PowerState::kFault) {
+      error_reset();
+    }
+  }
+
   void on_sync(TimeNs now) {
     ++counters_.syncs;
     last_sync_ns_ = now;
@@ -252,24 +233,33 @@ class JointBoard {
     }
     const TimeNs cycle_ns = params_.cycle_ns;
     std::int32_t counts = 0;
-    if (sample_valid_ && now - sample_ns_ <= cycle_ns) {  // the fast loop runs
-      counts = sample_counts_;
+    if (velocity_.fast_loop_running(now, cycle_ns)) {
+      counts = velocity_.last_sample();
     } else {
       counts = io_.encoder_counts();
-      velocity_ = last_counts_valid_ ? static_cast<float>(count_delta(counts, last_counts_)) *
-                                           params_.counts_to_rad / params_.cycle_s
-                                     : 0.0F;
+      velocity_.from_sync(counts, last_counts_, last_counts_valid_, params_.counts_to_rad,
+                          params_.cycle_s);
       measured_velocity();
     }
     last_counts_ = counts;
     last_counts_valid_ = true;
     od_.publish(pdo_.position_actual, counts);
-    const protocol::Scaled16 v = protocol::to_velocity_units(velocity_);
+    const protocol::Scaled16 v = protocol::to_velocity_units(velocity_.rad_s());
     od_.publish(pdo_.velocity, v.value);
+    od_.publish(pdo_.velocity_actual, increments_per_s(velocity_.rad_s(), params_.counts_to_rad));
     watchdog(now);
+    if (!nmt_.pdo_allowed()) {
+      return;  // the watchdog's error behaviour 0x1029 left operational
+    }
     apply_torque(counts, now);
     publish_statusword();
-    send(protocol::feedback_frame(nmt_.node_id(), {counts, v.value, od_.get(pdo_.statusword)}));
+    if (params_.tpdo_active && ++syncs_since_feedback_ >= params_.tpdo_every) {
+      syncs_since_feedback_ = 0;
+      hal::Frame fb =
+          protocol::feedback_frame(nmt_.node_id(), {counts, v.value, od_.get(pdo_.statusword)});
+      fb.id = params_.tpdo_cob_id;
+      send(fb);
+    }
   }
 
   // NMT left operational (stop, pre-operational): no process data means no torque. As with
@@ -278,6 +268,7 @@ class JointBoard {
   void leave_operational() {
     io_.apply_torque(0.0F);
     applied_nm_ = 0.0F;
+    syncs_since_feedback_ = 0;
     od_.publish(pdo_.target_torque, 0);
     if (power_.state() != protocol::PowerState::kFault &&
         power_.state() != protocol::PowerState::kFaultReactionActive) {
@@ -303,6 +294,14 @@ class JointBoard {
     emergency(protocol::emcy_code::kRpdoTimeout,
               protocol::error_register::kGeneric | protocol::error_register::kCommunication, now);
     power_.fault_reacted();  // the reaction below is applied in this same period
+    // A communication error: the error behaviour 0x1029:1 (CiA 301 7.5.2.32).
+    if (nmt_.state() == protocol::NmtState::kOperational &&
+        params_.communication_error != od::kErrorNoStateChange) {
+      nmt_.enter(params_.communication_error == od::kErrorToStopped
+                     ? protocol::NmtState::kStopped
+                     : protocol::NmtState::kPreOperational);
+      leave_operational();
+    }
   }
 
   void apply_torque(std::int32_t counts, TimeNs now) {
@@ -313,7 +312,7 @@ class JointBoard {
       tau = tau > max_nm ? max_nm : (tau < -max_nm ? -max_nm : tau);
     } else if (power_.state() == protocol::PowerState::kFault && params_.brake) {
       const float cap = params_.brake_cap_nm;
-      tau = params_.brake_gain * velocity_;
+      tau = params_.brake_gain * velocity_.rad_s();
       tau = tau > cap ? cap : (tau < -cap ? -cap : tau);
     }
     const bool below = counts < params_.position_min;
@@ -348,16 +347,21 @@ class JointBoard {
   void emergency(std::uint16_t code, std::uint8_t reg, TimeNs /*now*/) {
     error_register_ = reg;
     od_.publish(pdo_.error_register, reg);
-    if (!nmt_.emcy_allowed()) {
-      return;
+    record_error(od_, pdo_, code, params_.command_slot);
+    send_emcy(code, reg);
+  }
+  // The fault cleared (fault reset): EMCY 0x0000 with the error register now 0, as CiA 301
+  // 7.2.7.1 asks when a device leaves its error state. The history keeps the faults.
+  void error_reset() {
+    error_register_ = 0;
+    od_.publish(pdo_.error_register, std::uint8_t{0});
+    send_emcy(protocol::emcy_code::kErrorReset, 0);
+  }
+  void send_emcy(std::uint16_t code, std::uint8_t reg) {
+    if (nmt_.emcy_allowed() && params_.emcy_valid) {
+      ++counters_.emcy_sent;
+      send(emcy_frame(params_, nmt_.node_id(), code, reg));
     }
-    protocol::Emergency e;
-    e.node = nmt_.node_id();
-    e.code = code;
-    e.error_register = reg;
-    e.vendor[0] = params_.command_slot;
-    ++counters_.emcy_sent;
-    send(protocol::emcy_frame(e));
   }
 
   void send(const hal::Frame& f) {
@@ -378,13 +382,11 @@ class JointBoard {
   std::uint32_t params_revision_;
   JointBoardCounters counters_{};
   std::int32_t last_counts_ = 0;
-  std::int32_t sample_counts_ = 0;
-  TimeNs sample_ns_ = 0;
-  bool sample_valid_ = false;
   TimeNs last_command_ns_ = 0;
   TimeNs last_sync_ns_ = 0;
   std::int32_t periods_without_command_ = 0;
-  float velocity_ = 0.0F;
+  std::uint32_t syncs_since_feedback_ = 0;
+  JointVelocity velocity_{};
   float applied_nm_ = 0.0F;
   std::uint8_t error_register_ = 0;
   bool last_counts_valid_ = false;

@@ -12,14 +12,23 @@
 #include "firmware/node/joint_board_dictionary.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <numbers>
 
 namespace antsm::node {
 
 struct JointBoardParameters {
-  std::uint32_t rpdo_cob_id = 0;          // 0x1400:1
+  std::uint32_t rpdo_cob_id = 0;          // 0x1400:1, the CAN-ID
+  bool rpdo_active = false;               // 0x1400:1 valid and 0x1600 the command layout
   bool event_driven = false;              // 0x1400:2 >= 254: a target acts on reception
+  std::uint32_t sync_cob_id = 0;          // 0x1005, the CAN-ID
+  std::uint32_t emcy_cob_id = 0;          // 0x1014, the CAN-ID
+  bool emcy_valid = false;                // 0x1014 bit 31 clear
+  std::uint32_t tpdo_cob_id = 0;          // 0x1800:1, the CAN-ID
+  bool tpdo_active = false;               // 0x1800:1 valid and 0x1A00 the feedback layout
+  std::uint8_t tpdo_every = 1;            // 0x1800:2: sent on every n-th SYNC
+  std::uint8_t communication_error = 1;   // 0x1029:1
   TimeNs cycle_ns = 0;                    // 0x1006
   float cycle_s = 0.0F;                   // 0x1006, for the difference over one SYNC period
   std::uint8_t watchdog_periods = 0;      // 0x2120
@@ -31,7 +40,7 @@ struct JointBoardParameters {
   bool brake = false;                     // 0x2121 = 1: viscous brake on a watchdog fault
   float brake_gain = 0.0F;                // -0x2122, N m s / rad
   float brake_cap_nm = 0.0F;              // min(0x2123, 0x6072) x 0x6076
-  float counts_to_rad = 0.0F;             // 2 pi / 0x608F:1
+  float counts_to_rad = 0.0F;             // 2 pi 0x608F:2 / 0x608F:1
   std::int32_t position_min = 0;          // 0x607D:1
   std::int32_t position_max = 0;          // 0x607D:2
   float velocity_filter_s = 0.0F;         // 0x2111 (0: no filter)
@@ -46,8 +55,21 @@ inline JointBoardParameters read_joint_board_parameters(const JointBoardDictiona
     complete = complete && d.holds(key);
     return d.get(key);
   };
-  p.rpdo_cob_id = get(entry::kRpdo1CobId);
+  const std::uint32_t rpdo_cob = get(entry::kRpdo1CobId);
+  p.rpdo_cob_id = rpdo_cob & od::kCobCanIdMask;
+  p.rpdo_active =
+      (rpdo_cob & od::kCobInvalid) == 0 && get(entry::kRpdo1MappedCount) == kRpdo1MappedObjects;
   p.event_driven = get(entry::kRpdo1Transmission) >= 254;
+  p.sync_cob_id = get(entry::kSyncCobId) & od::kCobCanIdMask;
+  const std::uint32_t emcy_cob = get(entry::kEmcyCobId);
+  p.emcy_cob_id = emcy_cob & od::kCobCanIdMask;
+  p.emcy_valid = (emcy_cob & od::kCobInvalid) == 0;
+  const std::uint32_t tpdo_cob = get(entry::kTpdo1CobId);
+  p.tpdo_cob_id = tpdo_cob & od::kCobCanIdMask;
+  p.tpdo_active =
+      (tpdo_cob & od::kCobInvalid) == 0 && get(entry::kTpdo1MappedCount) == kTpdo1MappedObjects;
+  p.tpdo_every = get(entry::kTpdo1Transmission);
+  p.communication_error = get(entry::kCommunicationError);
   const std::uint32_t cycle_us = get(entry::kCyclePeriod);
   p.cycle_ns = static_cast<TimeNs>(cycle_us) * 1000;
   p.cycle_s = static_cast<float>(p.cycle_ns) * 1e-9F;
@@ -61,14 +83,27 @@ inline JointBoardParameters read_joint_board_parameters(const JointBoardDictiona
   p.brake_gain = -static_cast<float>(get(entry::kBrakeDamping)) * 1e-3F;
   const std::uint16_t cap_permille = std::min(get(entry::kBrakeTorqueCap), p.max_torque_permille);
   p.brake_cap_nm = p.rated_nm * static_cast<float>(cap_permille) * 1e-3F;
-  p.counts_to_rad =
-      2.0F * std::numbers::pi_v<float> / static_cast<float>(get(entry::kEncoderIncrements));
+  // 2 pi x 0x608F:2 / 0x608F:1 (with one revolution, the same float as 2 pi / 0x608F:1).
+  p.counts_to_rad = 2.0F * std::numbers::pi_v<float> *
+                    static_cast<float>(get(entry::kMotorRevolutions)) /
+                    static_cast<float>(get(entry::kEncoderIncrements));
   p.position_min = get(entry::kPositionMin);
   p.position_max = get(entry::kPositionMax);
   p.velocity_filter_s = static_cast<float>(get(entry::kVelocityFilter)) * 1e-6F;
   p.command_slot = get(entry::kCommandSlot);
   p.complete = complete;
   return p;
+}
+
+// 0x606C: a velocity in increments per second, saturated to INT32 (a non-finite estimate
+// reads 0).
+inline std::int32_t increments_per_s(float rad_s, float counts_to_rad) {
+  const float v = rad_s / counts_to_rad;
+  if (!std::isfinite(v)) {
+    return 0;
+  }
+  constexpr float kMax = 2.147483520e9F;  // the largest float below 2^31
+  return static_cast<std::int32_t>(std::lround(v > kMax ? kMax : (v < -kMax ? -kMax : v)));
 }
 
 }  // namespace antsm::node

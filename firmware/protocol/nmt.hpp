@@ -127,6 +127,15 @@ class NmtSlave {
     return NmtResult::kRejected;
   }
 
+  // A transition of the node's own (an error behaviour, CiA 301 7.5.2.32): to
+  // pre-operational or stopped only, never out of initialising.
+  void enter(NmtState s) {
+    if (state_ != NmtState::kInitialising &&
+        (s == NmtState::kPreOperational || s == NmtState::kStopped)) {
+      state_ = s;
+    }
+  }
+
   bool pdo_allowed() const { return state_ == NmtState::kOperational; }
   bool sdo_allowed() const {
     return state_ == NmtState::kOperational || state_ == NmtState::kPreOperational;

@@ -6,7 +6,11 @@
 //  - typed slots (OdSlot<T>, resolved once from a key after seal()): where an entry sits,
 //    so a node's fast paths read and publish their process data without a search;
 //  - a client's read() and write() (the SDO server's), answered with an OdResult that
-//    od_result.hpp maps to the abort code.
+//    od_result.hpp maps to the abort code. The node has its say on each through an access
+//    policy (may_read, may_write: state rules, CiA 301 rules between objects), asked after
+//    the dictionary's own checks of existence, access and size, and before the range; a
+//    policy with written(entry) hears of every stored write.
+// Constant visible strings (0x1008, 0x100A) are kept as pointers beside the entries.
 // revision() moves on every write except publish(): a node caching its parameters reads
 // them again when it moved, so a write over SDO takes effect at the next use.
 #pragma once
@@ -15,17 +19,36 @@
 #include "firmware/protocol/od_result.hpp"
 
 #include <array>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
 
 namespace antsm::protocol {
 
-// An upload's answer: the result and, when kOk, the entry's bytes (little-endian) and size.
+// An upload's answer: the result and, when kOk, the entry's bytes (little-endian) and size,
+// or for a visible string its text (`bytes` long, no terminator sent).
 struct OdRead {
   OdResult result = OdResult::kOk;
   std::uint32_t raw = 0;
   std::size_t bytes = 0;
+  const char* text = nullptr;
+};
+
+// The policy of a node that adds no rules of its own, or refuses every write (`writable`
+// false: abort 0x08000022, device state).
+struct OdOpenAccess {
+  bool writable = true;
+  static OdResult may_read(const OdEntry& /*e*/) { return OdResult::kOk; }
+  OdResult may_write(const OdEntry& /*e*/, std::int64_t /*v*/) const {
+    return writable ? OdResult::kOk : OdResult::kDeviceState;
+  }
+};
+
+template <typename P>
+concept OdAccessPolicy = requires(const P& p, const OdEntry& e, std::int64_t v) {
+  { p.may_read(e) } -> std::same_as<OdResult>;
+  { p.may_write(e, v) } -> std::same_as<OdResult>;
 };
 
 template <std::size_t Capacity>
@@ -54,10 +77,15 @@ class ObjectDictionary {
  public:
   // Declares an entry; false if full, sealed, or the (index, sub) exists (a node's set-up
   // bug, which its constructor turns into a failed self-test).
-  bool add(const OdEntry& e) {
-    if (sealed_ || count_ >= Capacity || find(e.index, e.sub) != nullptr || e.min > e.max) {
+  bool add(const OdEntry& e, const char* text = nullptr) {
+    const bool is_text = e.type == OdType::kVisibleString;
+    if (sealed_ || count_ >= Capacity || find(e.index, e.sub) != nullptr || e.min > e.max ||
+        is_text != (text != nullptr) || (is_text && text_count_ >= kMaxTexts)) {
       ok_ = false;
       return false;
+    }
+    if (is_text) {
+      texts_[text_count_++] = {e.index, e.sub, text};
     }
     // Kept sorted by (index, sub) for the binary search of keys and client requests.
     std::size_t k = count_;
@@ -139,8 +167,10 @@ class ObjectDictionary {
 
   std::uint32_t revision() const { return revision_; }
 
-  // A client's upload: the entry's value as its bytes, unless it is missing or write-only.
-  OdRead read(std::uint16_t index, std::uint8_t sub) const {
+  // A client's upload: the entry's value as its bytes, unless it is missing, write-only or
+  // the node's policy refuses it (no data yet, for instance).
+  template <OdAccessPolicy P>
+  OdRead read(std::uint16_t index, std::uint8_t sub, const P& policy) const {
     const OdEntry* e = find(index, sub);
     if (e == nullptr) {
       return {missing(index), 0, 0};
@@ -148,15 +178,54 @@ class ObjectDictionary {
     if (e->access == OdAccess::kWriteOnly) {
       return {OdResult::kWriteOnly, 0, 0};
     }
+    if (const OdResult r = policy.may_read(*e); r != OdResult::kOk) {
+      return {r, 0, 0};
+    }
+    if (e->type == OdType::kVisibleString) {
+      const char* t = text(index, sub);
+      return {OdResult::kOk, 0, od_text_length(t), t};
+    }
     return {OdResult::kOk, od_to_raw(e->type, e->value), od_size(e->type)};
+  }
+  OdRead read(std::uint16_t index, std::uint8_t sub) const {
+    return read(index, sub, OdOpenAccess{});
   }
 
   // A client's download of `raw` (little-endian, only the entry's size is used), checked in
   // the order CiA 301 clients see: existence, access, the size the client indicated
-  // (`indicated_bytes`, 0 when it indicated none), the node's consent (`allowed`), range.
+  // (`indicated_bytes`, 0 when it indicated none), the node's policy, range.
+  template <OdAccessPolicy P>
+  OdResult write(std::uint16_t index, std::uint8_t sub, std::uint32_t raw,
+                 std::size_t indicated_bytes, const P& policy) {
+    if (const OdResult r = prepare_write(index, sub, indicated_bytes); r != OdResult::kOk) {
+      return r;
+    }
+    OdEntry* e = find_entry(index, sub);
+    if (e == nullptr) {  // prepare_write found it; kept for the reader and the analyser
+      return missing(index);
+    }
+    const std::int64_t v = od_from_raw(e->type, raw);
+    if (const OdResult r = policy.may_write(*e, v); r != OdResult::kOk) {
+      return r;
+    }
+    const OdResult r = store(*e, v);
+    // A policy may follow a stored write with the objects that depend on it.
+    if constexpr (requires { policy.written(*e); }) {
+      if (r == OdResult::kOk) {
+        policy.written(*e);
+      }
+    }
+    return r;
+  }
   OdResult write(std::uint16_t index, std::uint8_t sub, std::uint32_t raw,
                  std::size_t indicated_bytes, bool allowed) {
-    OdEntry* e = find_entry(index, sub);
+    return write(index, sub, raw, indicated_bytes, OdOpenAccess{allowed});
+  }
+
+  // Whether a download of `indicated_bytes` (0: not indicated) may start: the checks of
+  // write() that do not need the value (a segmented download's initiation).
+  OdResult prepare_write(std::uint16_t index, std::uint8_t sub, std::size_t indicated_bytes) const {
+    const OdEntry* e = find(index, sub);
     if (e == nullptr) {
       return missing(index);
     }
@@ -167,10 +236,17 @@ class ObjectDictionary {
     if (indicated_bytes != 0 && indicated_bytes != want) {
       return indicated_bytes > want ? OdResult::kLengthTooHigh : OdResult::kLengthTooLow;
     }
-    if (!allowed) {
-      return OdResult::kDeviceState;
+    return OdResult::kOk;
+  }
+
+  // A visible string's text, or nullptr.
+  const char* text(std::uint16_t index, std::uint8_t sub) const {
+    for (std::size_t k = 0; k < text_count_ && k < kMaxTexts; ++k) {
+      if (texts_[k].index == index && texts_[k].sub == sub) {
+        return texts_[k].text;
+      }
     }
-    return store(*e, od_from_raw(e->type, raw));
+    return nullptr;
   }
 
   std::size_t size() const { return count_; }
@@ -235,7 +311,16 @@ class ObjectDictionary {
     return count_;
   }
 
+  struct Text {
+    std::uint16_t index = 0;
+    std::uint8_t sub = 0;
+    const char* text = nullptr;
+  };
+  static constexpr std::size_t kMaxTexts = 4;
+
   std::array<OdEntry, Capacity> entries_{};
+  std::array<Text, kMaxTexts> texts_{};
+  std::size_t text_count_ = 0;
   std::size_t count_ = 0;
   std::uint32_t revision_ = 0;
   bool ok_ = true;

@@ -15,14 +15,18 @@ inline constexpr std::uint32_t kUnsupportedAccess = 0x06010000;
 inline constexpr std::uint32_t kWriteOnly = 0x06010001;  // attempt to read a write-only
 inline constexpr std::uint32_t kReadOnly = 0x06010002;   // attempt to write a read-only
 inline constexpr std::uint32_t kNoObject = 0x06020000;
+inline constexpr std::uint32_t kCannotMap = 0x06040041;       // object cannot be mapped
+inline constexpr std::uint32_t kPdoTooLong = 0x06040042;      // mapped objects exceed the PDO
+inline constexpr std::uint32_t kIncompatible = 0x06040043;    // general parameter incompatibility
 inline constexpr std::uint32_t kLengthMismatch = 0x06070010;  // or data type mismatch
 inline constexpr std::uint32_t kLengthTooHigh = 0x06070012;
 inline constexpr std::uint32_t kLengthTooLow = 0x06070013;
 inline constexpr std::uint32_t kNoSubIndex = 0x06090011;
-inline constexpr std::uint32_t kValueRange = 0x06090030;
+inline constexpr std::uint32_t kValueRange = 0x06090030;  // invalid value for parameter
 inline constexpr std::uint32_t kValueTooHigh = 0x06090031;
 inline constexpr std::uint32_t kValueTooLow = 0x06090032;
 inline constexpr std::uint32_t kDeviceState = 0x08000022;
+inline constexpr std::uint32_t kNoData = 0x08000024;  // no data available
 }  // namespace sdo_abort
 
 enum class OdResult : std::uint8_t {
@@ -35,8 +39,14 @@ enum class OdResult : std::uint8_t {
   kLengthTooLow,
   kValueTooHigh,  // outside the entry's range
   kValueTooLow,
-  kDeviceState,   // the node refuses the write in its present state
-  kTypeMismatch,  // a typed write of another type than the entry's
+  kDeviceState,        // the node refuses the write in its present state
+  kTypeMismatch,       // a typed write of another type than the entry's
+  kUnsupportedAccess,  // not now, in this order (a PDO mapping while it is in use)
+  kInvalidValue,       // in range, but not a value this parameter can take
+  kCannotMap,          // a mapping names an object that cannot be mapped
+  kPdoTooLong,         // the mapped objects exceed the PDO's 64 bits
+  kIncompatible,       // consistent alone, not with the other parameters
+  kNoData,             // nothing to read (an empty error history's entries)
 };
 
 constexpr std::uint32_t sdo_abort_code(OdResult r) {
@@ -63,6 +73,18 @@ constexpr std::uint32_t sdo_abort_code(OdResult r) {
       return sdo_abort::kDeviceState;
     case OdResult::kTypeMismatch:
       return sdo_abort::kLengthMismatch;
+    case OdResult::kUnsupportedAccess:
+      return sdo_abort::kUnsupportedAccess;
+    case OdResult::kInvalidValue:
+      return sdo_abort::kValueRange;
+    case OdResult::kCannotMap:
+      return sdo_abort::kCannotMap;
+    case OdResult::kPdoTooLong:
+      return sdo_abort::kPdoTooLong;
+    case OdResult::kIncompatible:
+      return sdo_abort::kIncompatible;
+    case OdResult::kNoData:
+      return sdo_abort::kNoData;
   }
   return sdo_abort::kUnsupportedAccess;  // unreachable: every result is mapped above
 }

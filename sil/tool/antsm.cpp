@@ -4,7 +4,9 @@
 //   antsm list
 //   antsm check SCENARIO [--set key=value ...]
 // SCENARIO is a path or the name of a bundled scenario (sil/scenarios/NAME.toml).
+#include "sil/canopen/eds.hpp"
 #include "sil/common/source_dir.hpp"
+#include "sil/report/atomic_file.hpp"
 #include "sil/report/can_capture.hpp"
 #include "sil/report/case_report.hpp"
 #include "sil/report/run_report.hpp"
@@ -58,6 +60,18 @@ std::string header_line(const fs::path& p) {
     }
   }
   return "";
+}
+
+// The EDS (CiA 306) or the Markdown table of a device, from its table of objects.
+int cmd_eds(const std::string& device, const std::string& format, const fs::path& out) {
+  const std::string text =
+      format == "md" ? antsm::sil::device_markdown(device) : antsm::sil::device_eds(device);
+  if (out.empty()) {
+    std::cout << text;
+  } else {
+    antsm::sil::write_file_atomically(out, text);
+  }
+  return 0;
 }
 
 int cmd_list() {
@@ -209,6 +223,30 @@ CLI::App* add_bus_load_command(CLI::App& app, antsm::protocol::BusConfig& bus, d
   return c;
 }
 
+CLI::App* add_check_command(CLI::App& app, std::string& scenario, std::vector<std::string>& sets) {
+  auto* c = app.add_subcommand("check", "validate a scenario without running it");
+  c->add_option("scenario", scenario, "scenario file or bundled name")->required();
+  c->add_option("--set", sets, "override a key: dotted.key=value (repeatable)");
+  return c;
+}
+
+struct EdsRequest {
+  std::string device;
+  std::string format = "eds";
+  fs::path out;
+};
+
+CLI::App* add_eds_command(CLI::App& app, EdsRequest& r) {
+  auto* c = app.add_subcommand("eds", "write a device's EDS (CiA 306) or its object table");
+  c->add_option("device", r.device, "the device")
+      ->required()
+      ->check(CLI::IsMember(antsm::sil::eds_device_names()));
+  c->add_option("--format", r.format, "eds (CiA 306) or md (the README's table)")
+      ->check(CLI::IsMember({"eds", "md"}));
+  c->add_option("--out", r.out, "file to write (default: standard output)");
+  return c;
+}
+
 int dispatch(int argc, char** argv) {
   CLI::App app{"antsm: software-in-the-loop runs of the thesis's networked manipulators"};
   app.require_subcommand(1);
@@ -229,7 +267,6 @@ int dispatch(int argc, char** argv) {
   run->add_option("--capture", capture,
                   "write each arm's CAN traffic to this pcap file (LINKTYPE_CAN_SOCKETCAN)");
   run->add_option("--jobs", run_jobs, "cases run in parallel")->check(CLI::Range(1, 1024));
-
   antsm::sil::SweepOptions sw;
   std::vector<std::string> varies;
   std::string shard = "1/1";
@@ -250,9 +287,9 @@ int dispatch(int argc, char** argv) {
   antsm::protocol::BusConfig bus;
   double bus_limit = 0.70;
   auto* bus_cmd = add_bus_load_command(app, bus, bus_limit);
-  auto* check = app.add_subcommand("check", "validate a scenario without running it");
-  check->add_option("scenario", scenario, "scenario file or bundled name")->required();
-  check->add_option("--set", sets, "override a key: dotted.key=value (repeatable)");
+  EdsRequest eds_request;
+  auto* eds = add_eds_command(app, eds_request);
+  auto* check = add_check_command(app, scenario, sets);
 
   try {
     app.parse(argc, argv);
@@ -267,6 +304,9 @@ int dispatch(int argc, char** argv) {
   }
   if (*check) {
     return cmd_check(scenario, sets);
+  }
+  if (*eds) {
+    return cmd_eds(eds_request.device, eds_request.format, eds_request.out);
   }
   if (*run) {
     return cmd_run(scenario, sets, out, !no_plots, only_case, run_jobs, capture);

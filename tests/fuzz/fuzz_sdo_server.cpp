@@ -2,9 +2,13 @@
 // write-only object if it has room), with writes allowed or refused per request. Checks:
 //  - frames not addressed to the server get no answer; a request with DLC != 8 gets none and
 //    is counted; a client abort is counted and not answered;
-//  - every answer is a standard 8-byte data frame on 0x580 + node-ID echoing the request's
-//    index and sub-index, with command byte 0x80 (abort), 0x60 (download) or 0x43/47/4B/4F
-//    (expedited upload of the object's size);
+//  - every answer is a standard 8-byte data frame on 0x580 + node-ID; an initiation's answer
+//    echoes the request's index and sub-index, with command byte 0x80 (abort), 0x60
+//    (download) or 0x43/47/4B/4F (expedited upload of the object's size) or 0x41
+//    (segmented upload of a text longer than four bytes, its length indicated);
+//  - a segment request without a transfer is aborted with 0x05040001; within one, the
+//    answer is a segment of its kind (0x0t.. upload, 0x20/0x30 download) or an abort; a
+//    segmented download changes only its own object, and only at its last segment;
 //  - aborts carry a CiA 301 Table 22 code, and the code the situation calls for (unknown
 //    object or sub-index, read-only, write-only, device state, command specifier);
 //  - an upload answers the object's value; a download succeeds only on a writable object of
@@ -70,6 +74,14 @@ void check_dictionary(const Dictionary& initial, const Dictionary& od) {
   }
 }
 
+// The object of the segmented transfer in progress, if any (what the fuzzer expects the
+// server to hold).
+struct Transfer {
+  bool active = false;
+  std::uint16_t index = 0;
+  std::uint8_t sub = 0;
+};
+
 void check_abort(const CanFrame& f, const Dictionary& before, std::uint32_t code, bool writable) {
   FUZZ_CHECK(cia301_abort(code), "abort code 0x%08x is not CiA 301", code);
   const auto ccs = static_cast<unsigned>(f.data[0] >> 5U);
@@ -78,8 +90,6 @@ void check_abort(const CanFrame& f, const Dictionary& before, std::uint32_t code
   const bool expedited_download = ccs == 1 && (f.data[0] & 0x02U) != 0;
   if (ccs != 1 && ccs != 2) {
     FUZZ_CHECK(code == sdo_abort::kCommandSpecifier, "ccs %u: 0x%08x", ccs, code);
-  } else if (ccs == 1 && !expedited_download) {
-    FUZZ_CHECK(code == sdo_abort::kCommandSpecifier, "segmented download: 0x%08x", code);
   } else if (e == nullptr) {
     const std::uint32_t want =
         before.has_index(index) ? sdo_abort::kNoSubIndex : sdo_abort::kNoObject;
@@ -89,6 +99,9 @@ void check_abort(const CanFrame& f, const Dictionary& before, std::uint32_t code
                "upload of 0x%04x:%u: 0x%08x", index, f.data[3], code);
   } else if (e->access == OdAccess::kReadOnly || e->access == OdAccess::kConst) {
     FUZZ_CHECK(code == sdo_abort::kReadOnly, "write to read-only: 0x%08x", code);
+  } else if (!expedited_download) {
+    FUZZ_CHECK(code == sdo_abort::kLengthTooHigh || code == sdo_abort::kLengthTooLow,
+               "segmented download of 0x%04x:%u: 0x%08x", index, f.data[3], code);
   } else if (code == sdo_abort::kDeviceState) {
     FUZZ_CHECK(!writable, "device state abort with writes allowed");
   } else {
@@ -100,8 +113,16 @@ void check_abort(const CanFrame& f, const Dictionary& before, std::uint32_t code
 
 void check_upload(const CanFrame& f, const CanFrame& r, const Dictionary& before) {
   FUZZ_CHECK(f.data[0] >> 5U == 2, "upload answer to ccs %u", f.data[0] >> 5U);
-  const OdEntry* e = before.find(static_cast<std::uint16_t>(get_le(f.data, 1, 2)), f.data[3]);
+  const auto index = static_cast<std::uint16_t>(get_le(f.data, 1, 2));
+  const OdEntry* e = before.find(index, f.data[3]);
   FUZZ_CHECK(e != nullptr && e->access != OdAccess::kWriteOnly, "upload of a missing object");
+  if (e->type == OdType::kVisibleString) {
+    const std::size_t n = od_text_length(before.text(index, f.data[3]));
+    FUZZ_CHECK(n > 4 ? r.data[0] == 0x41 && get_le(r.data, 4, 4) == n
+                     : r.data[0] == 0x43U + ((4U - n) << 2U),
+               "text upload cmd 0x%02x", r.data[0]);
+    return;
+  }
   const std::size_t n = 4U - ((r.data[0] >> 2U) & 0x03U);
   FUZZ_CHECK(n == od_size(e->type), "upload size %zu", n);
   FUZZ_CHECK(get_le(r.data, 4, n) == od_to_raw(e->type, e->value), "upload value");
@@ -112,8 +133,12 @@ void check_upload(const CanFrame& f, const CanFrame& r, const Dictionary& before
 
 void check_download(const CanFrame& f, const Dictionary& before, const Dictionary& od,
                     bool writable) {
-  FUZZ_CHECK(f.data[0] >> 5U == 1 && (f.data[0] & 0x02U) != 0 && writable,
-             "download acknowledged: cmd 0x%02x writable %d", f.data[0], writable);
+  FUZZ_CHECK(f.data[0] >> 5U == 1, "download answer to ccs %u", f.data[0] >> 5U);
+  if ((f.data[0] & 0x02U) == 0) {  // a segmented download begins: nothing is stored yet
+    FUZZ_CHECK(unchanged(before, od, nullptr), "a segmented initiation stored a value");
+    return;
+  }
+  FUZZ_CHECK(writable, "download acknowledged: cmd 0x%02x with writes refused", f.data[0]);
   const OdEntry* e = od.find(static_cast<std::uint16_t>(get_le(f.data, 1, 2)), f.data[3]);
   FUZZ_CHECK(e != nullptr, "download of a missing object");
   FUZZ_CHECK(e->access == OdAccess::kReadWrite || e->access == OdAccess::kWriteOnly,
@@ -126,11 +151,47 @@ void check_download(const CanFrame& f, const Dictionary& before, const Dictionar
   FUZZ_CHECK(unchanged(before, od, e), "a download changed another object");
 }
 
+// A segment request (ccs 0 or 3) and its answer.
+void check_segment(const CanFrame& f, const CanFrame& r, const Dictionary& before,
+                   const Dictionary& od, Transfer& t) {
+  const auto ccs = static_cast<unsigned>(f.data[0] >> 5U);
+  if (!t.active) {
+    FUZZ_CHECK(r.data[0] == 0x80 && get_le(r.data, 4, 4) == sdo_abort::kCommandSpecifier,
+               "a segment without a transfer: cmd 0x%02x", r.data[0]);
+    FUZZ_CHECK(unchanged(before, od, nullptr), "a stray segment changed the dictionary");
+    return;
+  }
+  const OdEntry* e = od.find(t.index, t.sub);
+  FUZZ_CHECK(e != nullptr, "a transfer of a missing object");
+  FUZZ_CHECK(unchanged(before, od, e), "a segment changed another object");
+  if (r.data[0] == 0x80) {
+    // Toggle, length, the value's checks, or a segment of the other kind.
+    FUZZ_CHECK(cia301_abort(get_le(r.data, 4, 4)), "segment abort 0x%08x", get_le(r.data, 4, 4));
+    FUZZ_CHECK(get_le(r.data, 1, 2) == t.index && r.data[3] == t.sub,
+               "a segment abort names its transfer");
+    t.active = false;
+    return;
+  }
+  if (ccs == 3) {
+    FUZZ_CHECK((r.data[0] & 0xE0U) == 0x00, "upload segment answer 0x%02x", r.data[0]);
+    FUZZ_CHECK((r.data[0] & 0x10U) == (f.data[0] & 0x10U), "upload segment toggle");
+    t.active = (r.data[0] & 0x01U) == 0;
+  } else {
+    FUZZ_CHECK((r.data[0] & 0xEFU) == 0x20, "download segment answer 0x%02x", r.data[0]);
+    FUZZ_CHECK((r.data[0] & 0x10U) == (f.data[0] & 0x10U), "download segment toggle");
+    const bool last = (f.data[0] & 0x01U) != 0;
+    if (!last) {
+      FUZZ_CHECK(e->value == before.find(t.index, t.sub)->value, "stored before the end");
+    }
+    t.active = !last;
+  }
+}
+
 void handle(SdoServer& server, Dictionary& od, const Dictionary& initial, const CanFrame& f,
-            bool writable, std::uint8_t node) {
+            bool writable, std::uint8_t node, Transfer& t) {
   const Dictionary before = od;
   const SdoCounters c0 = server.counters();
-  const auto r = server.handle(f, od, writable);
+  const auto r = server.handle(f, od, OdOpenAccess{writable}, 0);
   const SdoCounters& c = server.counters();
   check_dictionary(initial, od);
   if (!writable) {
@@ -144,13 +205,22 @@ void handle(SdoServer& server, Dictionary& od, const Dictionary& initial, const 
     FUZZ_CHECK(!r && c.rejected == c0.rejected + 1, "DLC %u not rejected", f.dlc);
     return;
   }
-  if (f.data[0] >> 5U == 4) {
+  const auto ccs = static_cast<unsigned>(f.data[0] >> 5U);
+  if (ccs == 4) {
     FUZZ_CHECK(!r && c.aborts_received == c0.aborts_received + 1, "client abort");
+    t.active = false;
+    FUZZ_CHECK(!server.transfer_in_progress(), "a client abort left the transfer");
     return;
   }
   FUZZ_CHECK(r.has_value(), "no answer to a well-formed request");
   FUZZ_CHECK(r->id == kCobSdoTx + node && r->dlc == 8 && !r->extended && !r->remote,
              "answer id 0x%x dlc %u", r->id, r->dlc);
+  if (ccs == 0 || ccs == 3) {
+    check_segment(f, *r, before, od, t);
+    FUZZ_CHECK(server.transfer_in_progress() == t.active, "transfer state");
+    return;
+  }
+  t.active = false;
   FUZZ_CHECK(r->data[1] == f.data[1] && r->data[2] == f.data[2] && r->data[3] == f.data[3],
              "answer multiplexer");
   const std::uint8_t cmd = r->data[0];
@@ -159,12 +229,19 @@ void handle(SdoServer& server, Dictionary& od, const Dictionary& initial, const 
     FUZZ_CHECK(unchanged(before, od, nullptr) && c.aborts_sent == c0.aborts_sent + 1, "abort");
   } else if (cmd == 0x60) {
     check_download(f, before, od, writable);
-    FUZZ_CHECK(get_le(r->data, 4, 4) == 0 && c.downloads == c0.downloads + 1, "download");
+    const bool segmented = (f.data[0] & 0x02U) == 0;
+    FUZZ_CHECK(get_le(r->data, 4, 4) == 0 && c.downloads == c0.downloads + (segmented ? 0U : 1U),
+               "download");
+    t = {segmented, static_cast<std::uint16_t>(get_le(f.data, 1, 2)), f.data[3]};
   } else {
-    FUZZ_CHECK(cmd == 0x43 || cmd == 0x47 || cmd == 0x4B || cmd == 0x4F, "cmd 0x%02x", cmd);
+    FUZZ_CHECK(cmd == 0x41 || cmd == 0x43 || cmd == 0x47 || cmd == 0x4B || cmd == 0x4F,
+               "cmd 0x%02x", cmd);
     check_upload(f, *r, before);
-    FUZZ_CHECK(unchanged(before, od, nullptr) && c.uploads == c0.uploads + 1, "upload");
+    FUZZ_CHECK(unchanged(before, od, nullptr) && c.uploads == c0.uploads + (cmd == 0x41 ? 0U : 1U),
+               "upload");
+    t = {cmd == 0x41, static_cast<std::uint16_t>(get_le(f.data, 1, 2)), f.data[3]};
   }
+  FUZZ_CHECK(server.transfer_in_progress() == t.active, "transfer state after initiation");
 }
 
 }  // namespace
@@ -181,6 +258,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const Dictionary initial = od;
   SdoServer server(node);
+  Transfer transfer;
   while (!in.empty()) {
     const std::uint8_t op = in.u8();
     CanFrame f;
@@ -193,7 +271,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } else {
       f = frame(in);
     }
-    handle(server, od, initial, f, (op & 0x01U) != 0, node);
+    handle(server, od, initial, f, (op & 0x01U) != 0, node, transfer);
   }
   return 0;
 }

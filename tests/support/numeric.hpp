@@ -4,6 +4,7 @@
 
 #include "firmware/math/types.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -71,5 +72,11 @@ class Sampler {
  private:
   std::mt19937 rng_;
 };
+
+// sign(x) |x|^a, the thesis's sig^a(x), written independently of firmware/math/ntsm_power.hpp
+// for the laws' reference computations.
+inline double signed_pow(double x, double a) {
+  return (x < 0.0 ? -1.0 : 1.0) * std::pow(std::abs(x), a);
+}
 
 }  // namespace antsm::test

@@ -42,6 +42,7 @@ set(antsm_unit_sources
   test_joint_board.cpp
   test_joint_board_dictionary.cpp
   test_joint_board_parameters.cpp
+  test_joint_board_standard_objects.cpp
   test_teleop_environment_model.cpp
   test_teleop_force_estimator.cpp
   test_teleop_force_predictor.cpp

@@ -225,6 +225,13 @@ TEST_F(JointBoardParametersTest, CommandSlotPicksTheTorqueAndTagsTheEmcy) {
 }
 
 TEST_F(JointBoardParametersTest, RpdoCobIdSelectsTheCommandPdo) {
+  // CiA 301: a valid PDO's identifier does not move; disable it (bit 31), then move it.
+  board.on_frame(protocol::SdoServer::download_request(kNode, od::kRpdo1Communication, 1, 0x202, 4),
+                 now);
+  const auto refused = bus.take();
+  ASSERT_EQ(refused.size(), 1U);
+  EXPECT_EQ(protocol::get_le(refused[0].data, 4, 4), protocol::sdo_abort::kValueRange);
+  write(od::kRpdo1Communication, 1, 0x80000202, 4);
   write(od::kRpdo1Communication, 1, 0x202, 4);  // 0x1400:1
   period(0, cw::kShutdownCmd);                  // on the old COB-ID: not a command any more
   EXPECT_EQ(board.counters().commands, 0U);

@@ -134,9 +134,7 @@ constexpr void two_rows(std::int64_t target_max, std::uint16_t heartbeat, Row&& 
 constexpr std::array<OdRow, 2> collect(std::int64_t target_max, std::uint16_t heartbeat) {
   std::array<OdRow, 2> rows{};
   std::size_t k = 0;
-  two_rows(target_max, heartbeat, OdRows{[&](const char* name, const OdEntry& e) {
-             rows[k++] = {name, e};
-           }});
+  two_rows(target_max, heartbeat, OdRows{[&](const OdRow& r) { rows[k++] = r; }});
   return rows;
 }
 

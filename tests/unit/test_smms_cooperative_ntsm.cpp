@@ -7,6 +7,7 @@
 
 #include "firmware/model/model_uncertainty.hpp"
 #include "tests/support/law_fixtures.hpp"
+#include "tests/support/numeric.hpp"
 #include "tests/support/omni_plant.hpp"
 
 #include <gtest/gtest.h>
@@ -26,9 +27,7 @@ using model::PhantomOmni;
 using Follower = CooperativeNtsm<PhantomOmni>;
 using test::kControlPeriod;
 
-double signed_pow(double x, double a) {
-  return (x < 0.0 ? -1.0 : 1.0) * std::pow(std::abs(x), a);
-}
+using test::signed_pow;
 
 MotionSample sample(double weight, const TaskMotion& m, TimeNs sent) {
   return MotionSample{weight, m, sent, true};

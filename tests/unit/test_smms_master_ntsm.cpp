@@ -5,6 +5,7 @@
 
 #include "firmware/model/model_uncertainty.hpp"
 #include "tests/support/law_fixtures.hpp"
+#include "tests/support/numeric.hpp"
 #include "tests/support/omni_plant.hpp"
 
 #include <gtest/gtest.h>
@@ -34,9 +35,7 @@ Eigen::Quaterniond eigen_quat(const Vec7& x) {
   return {x(3), x(4), x(5), x(6)};
 }
 
-double signed_pow(double x, double a) {
-  return (x < 0.0 ? -1.0 : 1.0) * std::pow(std::abs(x), a);
-}
+using test::signed_pow;
 
 TEST(SmmsMasterNtsm, OneStepEqualsTheTaskSpaceLaw711) {
   const PhantomOmni omni;
