@@ -30,6 +30,8 @@ host_packages=(
   tshark
   # MuJoCo 2.2, the simulator our plant is compared with (tests/bench/bench_mujoco.cpp).
   libmujoco-dev
+  # node-canopen, the third-party CANopen master of tests/canopen, runs on Node.js.
+  nodejs
 )
 
 # tests/vcan: the guest kernel itself is not installed; tests/vcan/vm/build_vm.sh
@@ -71,18 +73,30 @@ for p in "${packages[@]}"; do
   [[ -n "${installed[$p]:-}" ]] || missing+=("$p")
 done
 
-if ((${#missing[@]} == 0)); then
-  exit 0
+# Debian's nodejs comes without npm (a separate package); other builds of nodejs bring it.
+if [[ "$profile" == host || "$profile" == all ]] && ! command -v npm >/dev/null; then
+  missing+=(npm)
 fi
 
-echo "bootstrap: installing missing Debian packages: ${missing[*]}"
-sudo_cmd=()
-if [[ $(id -u) -ne 0 ]]; then
-  command -v sudo >/dev/null || { echo "bootstrap: not root and no sudo; install: ${missing[*]}" >&2; exit 1; }
-  sudo_cmd=(sudo)
+install_packages() {
+  echo "bootstrap: installing missing Debian packages: ${missing[*]}"
+  local sudo_cmd=()
+  if [[ $(id -u) -ne 0 ]]; then
+    command -v sudo >/dev/null || { echo "bootstrap: not root and no sudo; install: ${missing[*]}" >&2; exit 1; }
+    sudo_cmd=(sudo)
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  if ! "${sudo_cmd[@]}" apt-get install -y --no-install-recommends "${missing[@]}"; then
+    "${sudo_cmd[@]}" apt-get update
+    "${sudo_cmd[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
+  fi
+}
+
+if ((${#missing[@]} > 0)); then
+  install_packages
 fi
-export DEBIAN_FRONTEND=noninteractive
-if ! "${sudo_cmd[@]}" apt-get install -y --no-install-recommends "${missing[@]}"; then
-  "${sudo_cmd[@]}" apt-get update
-  "${sudo_cmd[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
+
+# The npm packages of tests/canopen, pinned by its lock file, into the build tree.
+if [[ "$profile" == host || "$profile" == all ]]; then
+  "$(dirname "$0")/install_canopen_master.sh"
 fi

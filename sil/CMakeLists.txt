@@ -60,6 +60,13 @@ target_link_libraries(antsm_sil PUBLIC antsm::firmware antsm::hal antsm::hal_loo
 add_executable(antsm tool/antsm.cpp)
 target_link_libraries(antsm PRIVATE antsm_sil CLI11::CLI11 antsm_warnings antsm_sanitizers)
 
+# The joint boards behind ID#DATA lines on stdin/stdout, for a third-party CANopen master
+# without a CAN device (tests/canopen).
+add_executable(antsm-canopen-bridge canopen/canopen_bridge.cpp)
+target_link_libraries(antsm-canopen-bridge PRIVATE antsm::firmware antsm::hal CLI11::CLI11
+                      antsm_warnings antsm_sanitizers)
+target_include_directories(antsm-canopen-bridge PRIVATE "${PROJECT_SOURCE_DIR}")
+
 # The vcan node processes (tests/vcan): the arm controller and the joint boards of one
 # simulated Omni as separate processes over SocketCAN. Their own output folder, which the
 # vcan suite packs into its VM.

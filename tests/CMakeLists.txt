@@ -82,3 +82,13 @@ if(TARGET antsm)
                    --root "${PROJECT_SOURCE_DIR}")
   set_tests_properties(canopen_eds_current PROPERTIES LABELS "unit")
 endif()
+
+# A third-party CANopen master (node-canopen, tests/canopen) drives the joint boards through
+# antsm-canopen-bridge, configured from the committed EDS. node-canopen is installed into
+# build/canopen-master by scripts/bootstrap.sh host.
+if(TARGET antsm-canopen-bridge)
+  add_test(NAME canopen_node_master
+           COMMAND "${PROJECT_SOURCE_DIR}/tests/canopen/run_conformance.sh"
+                   $<TARGET_FILE:antsm-canopen-bridge> "${PROJECT_SOURCE_DIR}/firmware/node/joint_board.eds")
+  set_tests_properties(canopen_node_master PROPERTIES LABELS "component" TIMEOUT 120)
+endif()
