@@ -30,6 +30,12 @@ const char* name_of(ArmKind k) {
 
 namespace {
 
+std::string seconds_text(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
 using detail::expand_case_grid;
 using detail::read_cases;
 using detail::read_controller;
@@ -199,7 +205,17 @@ void read_output(std::optional<TableReader> r, Scenario& s) {
     return;
   }
   s.record_period_s = r->number_or("record_period_s", s.control_period_s, Range{1e-5, 10.0, "s"});
-  s.metrics_from_s = r->number_or("metrics_from_s", 0.0, Range{0.0, s.duration_s, "s"});
+  s.metrics_from_s = r->number_or("metrics_from_s", 0.0, Range{0.0, 1e9, "s"});
+  // Mostly met when a run is shortened with --set scenario.duration_s: say what to change.
+  if (s.metrics_from_s >= s.duration_s) {
+    r->fail("metrics_from_s",
+            "= " + seconds_text(s.metrics_from_s) +
+                " s starts at or after the end of the run (scenario.duration_s = " +
+                seconds_text(s.duration_s) +
+                " s): expected a start before it; shorten the window too, e.g. "
+                "--set output.metrics_from_s=" +
+                seconds_text(s.duration_s / 2.0));
+  }
   s.metrics_to_s = r->number_or("metrics_to_s", s.duration_s, Range{0.0, s.duration_s, "s"});
   s.plots = r->boolean_or("plots", true);
   s.convergence_fraction =

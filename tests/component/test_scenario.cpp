@@ -151,6 +151,14 @@ TEST_F(ScenarioFile, OverridesAreAppliedAndValidated) {
   EXPECT_NE(error(kValid, {"arm.3.q0=[0,0,0]"}).find("'3' is not an index of an array of 1"),
             std::string::npos);
   EXPECT_NE(error(kValid, {"scenario.duration_s"}).find("expected key=value"), std::string::npos);
+  // A run shortened below its metrics window is refused before it runs, with what to change.
+  const std::string shortened =
+      error(std::string(kValid) + "\n[output]\nmetrics_from_s = 5.0\n", {"scenario.duration_s=1"});
+  EXPECT_NE(shortened.find("output.metrics_from_s = 5 s starts at or after the end of the run "
+                           "(scenario.duration_s = 1 s)"),
+            std::string::npos)
+      << shortened;
+  EXPECT_NE(shortened.find("--set output.metrics_from_s=0.5"), std::string::npos) << shortened;
 }
 
 TEST_F(ScenarioFile, EstimationTablesAreCheckedAgainstTheArms) {
