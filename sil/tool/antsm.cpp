@@ -126,7 +126,7 @@ int run_cases(const Scenario& sc, const std::vector<std::string>& sets, const fs
   return failures > 0 ? 4 : 0;
 }
 
-// --capture FILE: one pcap per arm bus (FILE itself for a single arm, else FILE's stem with
+// --capture FILE: one capture per arm bus (FILE itself for a single arm, else FILE's stem with
 // "-<arm>" before the extension).
 fs::path capture_path(const fs::path& file, const Scenario& sc, const std::string& arm) {
   if (sc.arms.size() == 1) {
@@ -170,7 +170,8 @@ int cmd_run(const std::string& scenario, const std::vector<std::string>& sets, f
   antsm::sil::BusTapFactory taps;
   if (!capture.empty()) {
     taps = [&](const std::string& arm) {
-      captures.push_back(std::make_unique<antsm::sil::CanCapture>(capture_path(capture, sc, arm)));
+      captures.push_back(
+          std::make_unique<antsm::sil::CanCapture>(capture_path(capture, sc, arm), arm));
       antsm::sil::CanCapture* c = captures.back().get();
       return [c](const antsm::hal::Frame& f) { c->write(f); };
     };
@@ -265,7 +266,7 @@ int dispatch(int argc, char** argv) {
   run->add_option("--case", only_case, "run only the [[case]] of this name");
   std::string capture;
   run->add_option("--capture", capture,
-                  "write each arm's CAN traffic to this pcap file (LINKTYPE_CAN_SOCKETCAN)");
+                  "each arm's CAN traffic to this pcap file, or candump log if it ends in .log");
   run->add_option("--jobs", run_jobs, "cases run in parallel")->check(CLI::Range(1, 1024));
   antsm::sil::SweepOptions sw;
   std::vector<std::string> varies;

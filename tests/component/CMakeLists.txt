@@ -37,6 +37,13 @@ add_test(NAME can_capture_decodes_in_tshark
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_capture.sh" $<TARGET_FILE:antsm>)
 set_tests_properties(can_capture_decodes_in_tshark PROPERTIES LABELS "component")
 
+# The project's Wireshark dissector (scripts/antsm_pdo.lua) in tshark: the decoded PDO values
+# are the run's own CSV; the candump .log capture holds the pcap's frames.
+add_test(NAME wireshark_dissector_values
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/check_dissector.py" $<TARGET_FILE:antsm>
+                 "${PROJECT_SOURCE_DIR}/scripts/antsm_pdo.lua")
+set_tests_properties(wireshark_dissector_values PROPERTIES LABELS "component")
+
 # Our plant against MuJoCo (Debian libmujoco-dev): the MJCF models of sil/plant/mjcf/ and the
 # agreement of the two RK4 trajectories; its own binary, the only one that links MuJoCo.
 add_executable(antsm_mujoco_plant_test test_mujoco_plant.cpp)

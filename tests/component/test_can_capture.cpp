@@ -1,5 +1,6 @@
-// The pcap writer of `antsm run --capture`: header and records byte for byte (libpcap's
-// nanosecond format, LINKTYPE_CAN_SOCKETCAN with the identifier in network byte order).
+// The capture writer of `antsm run --capture`: header and records byte for byte (libpcap's
+// nanosecond format, LINKTYPE_CAN_SOCKETCAN with the identifier in network byte order), and
+// candump's log lines.
 #include "sil/report/can_capture.hpp"
 
 #include "tests/support/scratch_path.hpp"
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <string>
 #include <vector>
 
 namespace antsm::sil {
@@ -75,6 +77,35 @@ TEST(CanCapture, FileHasHeaderAndOneRecordPerFrame) {
   EXPECT_EQ(b[40 + 2], 0x00);
   EXPECT_EQ(b[40 + 3], 0x80);
   std::filesystem::remove_all(dir);
+}
+
+TEST(CanCapture, CandumpLogLinesAreWhatCanplayerReads) {
+  hal::Frame f;
+  f.id = 0x191;
+  f.dlc = 3;
+  f.data = {0xAA, 0x0B, 0xCC, 0xDD, 0, 0, 0, 0};
+  EXPECT_EQ(candump_line(f, 1'500'123'999, "F1"), "(1.500123) F1 191#AA0BCC\n");
+  f.id = 0x080;
+  f.dlc = 0;
+  EXPECT_EQ(candump_line(f, 7'000, "can0"), "(0.000007) can0 080#\n");
+  f.extended = true;
+  f.remote = true;
+  f.id = 0x1ABCDEF0;
+  EXPECT_EQ(candump_line(f, 0, "can0"), "(0.000000) can0 1ABCDEF0#R\n");
+  // A .log path selects the format; the file has no header.
+  const auto path = test::scratch_path("bus.log");
+  std::filesystem::remove(path);
+  {
+    CanCapture c(path, "F2");
+    hal::Frame sync;
+    sync.id = 0x080;
+    sync.timestamp_ns = 2'000'000;
+    c.write(sync);
+    c.commit();
+  }
+  const auto b = read_all(path);
+  EXPECT_EQ(std::string(b.begin(), b.end()), "(0.002000) F2 080#\n");
+  std::filesystem::remove(path);
 }
 
 TEST(CanCapture, AbandonedCaptureLeavesNoFile) {
