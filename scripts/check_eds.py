@@ -10,7 +10,8 @@ import sys
 import tempfile
 
 # device name -> committed EDS, relative to the repository
-DEVICES = {"joint-board": "firmware/node/joint_board.eds"}
+DEVICES = {"joint-board": "firmware/node/joint_board.eds",
+           "arm-controller": "firmware/node/arm_controller.eds"}
 
 
 def generate(antsm, device, fmt):

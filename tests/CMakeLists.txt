@@ -83,12 +83,16 @@ if(TARGET antsm)
   set_tests_properties(canopen_eds_current PROPERTIES LABELS "unit")
 endif()
 
-# A third-party CANopen master (node-canopen, tests/canopen) drives the joint boards through
-# antsm-canopen-bridge, configured from the committed EDS. node-canopen is installed into
+# A third-party CANopen master (node-canopen, tests/canopen) uses both devices through
+# antsm-canopen-bridge, configured from their committed EDS files. node-canopen is installed into
 # build/canopen-master by scripts/bootstrap.sh host.
 if(TARGET antsm-canopen-bridge)
-  add_test(NAME canopen_node_master
-           COMMAND "${PROJECT_SOURCE_DIR}/tests/canopen/run_conformance.sh"
-                   $<TARGET_FILE:antsm-canopen-bridge> "${PROJECT_SOURCE_DIR}/firmware/node/joint_board.eds")
-  set_tests_properties(canopen_node_master PROPERTIES LABELS "component" TIMEOUT 120)
+  foreach(device joint-board arm-controller)
+    string(REPLACE "-" "_" eds "${device}")
+    add_test(NAME canopen_node_master_${eds}
+             COMMAND "${PROJECT_SOURCE_DIR}/tests/canopen/run_conformance.sh"
+                     $<TARGET_FILE:antsm-canopen-bridge>
+                     "${PROJECT_SOURCE_DIR}/firmware/node/${eds}.eds" ${device})
+    set_tests_properties(canopen_node_master_${eds} PROPERTIES LABELS "component" TIMEOUT 120)
+  endforeach()
 endif()

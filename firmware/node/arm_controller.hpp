@@ -12,9 +12,14 @@
 // it commands zero torque and reports why (ArmFault); a fault is latched until reset().
 // A period whose control step starts after the next SYNC is due counts as a loop overrun.
 // The law is an arm role (arm_role.hpp): any of the thesis's roles in firmware/node/roles/.
+// It is a CANopen device itself: its dictionary (arm_controller_dictionary.hpp) answers SDO
+// requests on 0x600 + its node-ID, and each latched fault is an EMCY (arm_controller_emcy())
+// recorded in 0x1003, with EMCY 0x0000 when reset() clears it.
 #pragma once
 
 #include "firmware/math/types.hpp"
+#include "firmware/node/arm_controller_dictionary.hpp"
+#include "firmware/node/arm_fault.hpp"
 #include "firmware/node/arm_role.hpp"
 #include "firmware/protocol/cia402_power.hpp"
 #include "firmware/protocol/cob_id.hpp"
@@ -22,6 +27,7 @@
 #include "firmware/protocol/heartbeat.hpp"
 #include "firmware/protocol/joint_pdo.hpp"
 #include "firmware/protocol/nmt.hpp"
+#include "firmware/protocol/sdo_server.hpp"
 #include "hal/can_bus.hpp"
 
 #include <algorithm>
@@ -45,16 +51,6 @@ struct ArmControllerConfig {
   std::uint16_t max_torque_permille = 1000;                           // 0x6072 of the boards
 };
 
-enum class ArmFault : std::uint8_t {
-  kNone,
-  kJointEmergency,   // a joint board sent an EMCY (code in last_emcy())
-  kJointFaultState,  // a statusword shows fault or fault reaction
-  kHeartbeatLost,
-  kJointRebooted,
-  kStaleFeedback,     // a control step without every joint's feedback of this period
-  kNonFiniteCommand,  // the role returned a non-finite torque
-};
-
 struct ArmControllerCounters {
   std::uint32_t syncs = 0;
   std::uint32_t control_steps = 0;
@@ -71,7 +67,12 @@ class ArmController {
                 "one shared command PDO carries at most three joints");
 
   ArmController(Bus& bus, const ArmControllerConfig<N>& c)
-      : bus_(bus), config_(c), nmt_(c.node_id) {
+      : bus_(bus),
+        config_(c),
+        nmt_(c.node_id),
+        sdo_(c.node_id),
+        od_(sealed_arm_controller_dictionary(table_of(c), c.node_id)),
+        slots_(find_arm_controller_slots(od_)) {
     for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
       consumer_.configure(
           k, (static_cast<std::uint32_t>(c.joint_nodes[k]) << 16U) | c.joint_heartbeat_timeout_ms);
@@ -96,6 +97,9 @@ class ArmController {
     if (producer_.due(now)) {
       send(protocol::heartbeat_frame(config_.node_id, nmt_.state()));
     }
+    if (const auto a = sdo_.poll(now)) {
+      send(*a);
+    }
     consumer_.check(now);
     for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
       if (consumer_.status(config_.joint_nodes[k]) == protocol::PeerStatus::kLost) {
@@ -117,6 +121,12 @@ class ArmController {
   }
 
   void on_frame(const hal::Frame& f, TimeNs now) {
+    if (!f.extended && !f.remote && f.id == protocol::kCobSdoRx + config_.node_id) {
+      if (const auto r = sdo_.handle(f, od_, ArmControllerAccess{&od_}, now)) {
+        send(*r);
+      }
+      return;
+    }
     const protocol::CobId c = protocol::classify(f);
     const int k = joint_of(c.node);
     if (k < 0) {
@@ -156,7 +166,7 @@ class ArmController {
         if (const auto e = protocol::decode_emcy(f);
             e && e->code != protocol::emcy_code::kErrorReset) {
           last_emcy_ = *e;
-          latch(ArmFault::kJointEmergency);
+          latch(ArmFault::kJointEmergency, e->node, e->code);
         }
         return;
       default:
@@ -203,6 +213,7 @@ class ArmController {
         latch(ArmFault::kStaleFeedback);
       }
     }
+    publish_counters();
     Vec<double, N> tau = Vec<double, N>::Zero();
     const bool run = fault_ == ArmFault::kNone && all_enabled() && feedback_complete();
     if (run) {
@@ -217,8 +228,15 @@ class ArmController {
   }
 
   // Clears a latched fault (an operator's decision): the boards are then re-enabled
-  // through fault reset and the enable sequence.
-  void reset() { fault_ = ArmFault::kNone; }
+  // through fault reset and the enable sequence. EMCY 0x0000 says the error is gone.
+  void reset() {
+    if (fault_ != ArmFault::kNone) {
+      send_emcy(protocol::emcy_code::kErrorReset, 0, {});
+    }
+    fault_ = ArmFault::kNone;
+    od_.publish(slots_.fault, std::uint8_t{0});
+    od_.publish(slots_.error_register, std::uint8_t{0});
+  }
 
   ArmFault fault() const { return fault_; }
   const protocol::Emergency& last_emcy() const { return last_emcy_; }
@@ -230,6 +248,7 @@ class ArmController {
     });
   }
   std::uint32_t command_cob_id() const { return protocol::kCobRpdo1 + config_.node_id; }
+  const ArmControllerDictionary& dictionary() const { return od_; }
 
  private:
   struct Joint {
@@ -249,10 +268,45 @@ class ArmController {
     return -1;
   }
 
-  void latch(ArmFault f) {
-    if (fault_ == ArmFault::kNone) {
-      fault_ = f;
+  static ArmControllerTable table_of(const ArmControllerConfig<N>& c) {
+    ArmControllerTable t;
+    t.period_us = static_cast<std::uint32_t>(c.period / 1000);
+    t.heartbeat_ms = c.heartbeat_ms;
+    t.joint_heartbeat_timeout_ms = c.joint_heartbeat_timeout_ms;
+    t.joints = static_cast<std::uint8_t>(N);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
+      t.joint_nodes[k] = c.joint_nodes[k];
     }
+    return t;
+  }
+
+  // The first fault is latched, published in 0x2000 and reported by EMCY (the joint's
+  // node-ID and EMCY code in the manufacturer bytes when a joint is the cause).
+  void latch(ArmFault f, std::uint8_t joint = 0, std::uint16_t joint_code = 0) {
+    if (fault_ != ArmFault::kNone) {
+      return;
+    }
+    fault_ = f;
+    const ArmEmcy e = arm_controller_emcy(f);
+    od_.publish(slots_.fault, static_cast<std::uint8_t>(f));
+    od_.publish(slots_.error_register, e.error_register);
+    record_arm_error(od_, slots_, e.code);
+    send_emcy(e.code, e.error_register,
+              {static_cast<std::uint8_t>(f), joint, static_cast<std::uint8_t>(joint_code & 0xFFU),
+               static_cast<std::uint8_t>(joint_code >> 8U), 0});
+  }
+  void send_emcy(std::uint16_t code, std::uint8_t reg, const std::array<std::uint8_t, 5>& vendor) {
+    protocol::Emergency e;
+    e.node = config_.node_id;
+    e.code = code;
+    e.error_register = reg;
+    e.vendor = vendor;
+    send(protocol::emcy_frame(e));
+  }
+  void publish_counters() {
+    od_.publish(slots_.control_steps, counters_.control_steps);
+    od_.publish(slots_.overruns, counters_.overruns);
+    od_.publish(slots_.stale_steps, counters_.stale_steps);
   }
 
   // The controlword that walks every board towards operation enabled (CiA 402 Table 4),
@@ -312,6 +366,9 @@ class ArmController {
   Bus& bus_;
   ArmControllerConfig<N> config_;
   protocol::NmtSlave nmt_;
+  protocol::SdoServer sdo_;
+  ArmControllerDictionary od_;
+  ArmControllerSlots slots_;
   protocol::HeartbeatProducer producer_{};
   protocol::HeartbeatConsumer<8> consumer_{};
   std::array<Joint, static_cast<std::size_t>(N)> joints_{};

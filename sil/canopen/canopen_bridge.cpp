@@ -1,13 +1,16 @@
-// antsm-canopen-bridge: the project's joint boards, the firmware objects themselves, behind a
-// line-based CAN interface on standard input and output, so that a third-party CANopen
-// master (tests/canopen: node-canopen) can drive them without a CAN device. One line per
+// antsm-canopen-bridge: the project's CANopen devices, the firmware objects themselves, behind
+// a line-based CAN interface on standard input and output, so that a third-party CANopen
+// master (tests/canopen: node-canopen) can use them without a CAN device. One line per
 // frame, both ways, in candump's compact form: `ID#DATA` (hex, `ID` 3 digits, DATA 0-8 bytes).
-// Each board has a simulated joint: an inertia with viscous friction (J = 1e-3 kg m^2,
-// b = 5e-3 N m s/rad; about the Omni's first joint) integrated every millisecond, behind a
-// 15000-count encoder. Time is the process's monotonic clock: the boards' heartbeats,
+// `--device joint-board` (the default): 1-3 joint boards, each with a simulated joint: an
+// inertia with viscous friction (J = 1e-3 kg m^2, b = 5e-3 N m s/rad; about the Omni's first
+// joint) integrated every millisecond, behind a 15000-count encoder. `--device
+// arm-controller`: an arm controller (its boards 0x11-0x13 absent), producing SYNC and
+// heartbeat; no control law runs. Time is the process's monotonic clock: the boards' heartbeats,
 // watchdogs and SDO timeouts run in real time, as on a bus. A malformed line is reported on
 // standard error (with its number and what was expected) and ignored; end of input ends the
 // process.
+#include "firmware/node/arm_controller.hpp"
 #include "firmware/node/joint_board.hpp"
 #include "hal/can_bus.hpp"
 
@@ -73,6 +76,7 @@ struct SimulatedJoint {
 };
 
 using Board = antsm::node::JointBoard<LineBus, SimulatedJoint>;
+using Arm = antsm::node::ArmController<LineBus, 3>;
 
 int hex_digit(char c) {
   if (c >= '0' && c <= '9') {
@@ -124,7 +128,15 @@ std::optional<Frame> parse_line(const std::string& line, std::string& why) {
 
 class Bridge {
  public:
-  Bridge(int boards, int first_node) {
+  Bridge(bool arm_controller, int boards, int first_node) {
+    if (arm_controller) {
+      antsm::node::ArmControllerConfig<3> c;
+      c.node_id = static_cast<std::uint8_t>(first_node);
+      c.joint_nodes = {0x11, 0x12, 0x13};
+      arm_ = std::make_unique<Arm>(bus_, c);
+      arm_->boot(now_ns());
+      return;
+    }
     for (int k = 0; k < boards; ++k) {
       antsm::node::JointBoardDefaults d;
       d.slot = static_cast<std::uint8_t>(k);
@@ -143,6 +155,9 @@ class Bridge {
     const bool open = read_input();
     deliver_lines();
     for (const TimeNs t = now_ns(); t >= next_step_; next_step_ += kStepNs) {
+      if (arm_) {
+        arm_->on_tick(next_step_);
+      }
       for (std::size_t k = 0; k < nodes_.size(); ++k) {
         joints_[k]->step(1e-3);
         nodes_[k]->on_sample(next_step_);
@@ -195,6 +210,9 @@ class Bridge {
       }
       std::string why;
       if (const auto f = parse_line(line, why)) {
+        if (arm_) {
+          arm_->on_frame(*f, now_ns());
+        }
         for (auto& n : nodes_) {
           n->on_frame(*f, now_ns());
         }
@@ -210,21 +228,25 @@ class Bridge {
   LineBus bus_{&out_};
   std::vector<std::unique_ptr<SimulatedJoint>> joints_;
   std::vector<std::unique_ptr<Board>> nodes_;
+  std::unique_ptr<Arm> arm_;
   TimeNs next_step_ = kStepNs;
   std::string pending_;
   long line_number_ = 0;
 };
 
 int run(int argc, char** argv) {
-  CLI::App app{"antsm-canopen-bridge: joint boards behind ID#DATA lines on stdin/stdout"};
+  CLI::App app{"antsm-canopen-bridge: CANopen devices behind ID#DATA lines on stdin/stdout"};
+  std::string device = "joint-board";
+  app.add_option("--device", device, "joint-board or arm-controller")
+      ->check(CLI::IsMember({"joint-board", "arm-controller"}));
   int boards = 1;
   int first_node = 0x11;
   app.add_option("--boards", boards, "joint boards, command slots 0, 1, 2")
       ->check(CLI::Range(1, 3));
-  app.add_option("--node", first_node, "the first board's node-ID (the others follow)")
+  app.add_option("--node", first_node, "the node-ID (of the first board: the others follow)")
       ->check(CLI::Range(1, 125));
   CLI11_PARSE(app, argc, argv);
-  Bridge bridge(boards, first_node);
+  Bridge bridge(device == "arm-controller", boards, first_node);
   while (bridge.pass()) {
   }
   return 0;

@@ -33,7 +33,7 @@ std::string eds_text(const EdsDevice& device, std::span<const protocol::OdRow> r
 // | Index | Sub | Name | Type | Access | Range | Default | PDO |, one line per entry.
 std::string od_markdown_table(const EdsDevice& device, std::span<const protocol::OdRow> rows);
 
-// The devices `antsm eds` knows: "joint-board".
+// The devices `antsm eds` knows: "joint-board", "arm-controller".
 std::vector<std::string> eds_device_names();
 // The EDS or Markdown of a named device; throws std::invalid_argument naming the device.
 std::string device_eds(const std::string& name);

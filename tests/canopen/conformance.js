@@ -1,15 +1,17 @@
 #!/usr/bin/env node
-// A third-party CANopen master, node-canopen (npm `canopen`), against the project's joint
-// boards: the firmware objects themselves, run by antsm-canopen-bridge behind ID#DATA
-// lines. The master is configured from our EDS only (its $NODEID defaults resolved, as a
-// configuration tool makes a DCF of it): it reads every object the EDS lists and compares
-// it with its default, writes every writable object with a valid value and with an invalid
-// one (expecting the right abort code), runs the NMT services, walks CiA 402 to operation
-// enabled through 0x6040/0x6041 in its own PDOs, sends torque commands, reads the feedback,
-// and sees the watchdog's EMCY and the EMCY error reset. Prints what it checked; exits 1
-// with the list of mismatches if any.
+// A third-party CANopen master, node-canopen (npm `canopen`), against the project's devices:
+// the firmware objects themselves, run by antsm-canopen-bridge behind ID#DATA lines. The
+// master is configured from our EDS only (its $NODEID defaults resolved, as a configuration
+// tool makes a DCF of it): it reads every object the EDS lists and compares it with its
+// default, writes every writable object with a valid value and with an invalid one
+// (expecting the right abort code), and checks that nothing refused changed. For a joint
+// board it then runs the NMT services, walks CiA 402 to operation enabled through
+// 0x6040/0x6041 in its own PDOs, sends torque commands, reads the feedback, and sees the
+// watchdog's EMCY and the EMCY error reset; for an arm controller (the NMT master of its
+// own bus, which takes no NMT commands) it checks its heartbeat and SYNC production against
+// 0x1017 and 0x1006. Prints what it checked; exits 1 with the list of mismatches if any.
 //
-// Usage: conformance.js --bridge PATH --eds PATH [--node 0x11]
+// Usage: conformance.js --bridge PATH --eds PATH [--device joint-board|arm-controller] [--node ID]
 'use strict';
 
 const { spawn } = require('child_process');
@@ -30,8 +32,13 @@ function arg(name, fallback) {
 
 const bridgePath = arg('--bridge');
 const edsPath = arg('--eds');
-const node = parseInt(arg('--node', '0x11'));
-const masterId = 0x01;  // the boards' default RPDO COB-ID 0x201 is 0x200 + this
+const kind = arg('--device', 'joint-board');
+if (kind !== 'joint-board' && kind !== 'arm-controller')
+    throw new Error(`--device ${kind}: expected joint-board or arm-controller`);
+const node = parseInt(arg('--node', kind === 'joint-board' ? '0x11' : '0x01'));
+// The boards' default RPDO COB-ID 0x201 is 0x200 + the arm controller's node-ID 1; facing an
+// arm controller, the test's master takes another ID.
+const masterId = kind === 'joint-board' ? 0x01 : 0x7F;
 
 const failures = [];
 function check(ok, what) {
@@ -57,7 +64,8 @@ class Bridge {
     constructor(exe, device) {
         this.frames = [];
         this.listeners = [];
-        this.proc = spawn(exe, ['--node', String(node)], { stdio: ['pipe', 'pipe', 'inherit'] });
+        this.proc = spawn(exe, ['--device', kind, '--node', String(node)],
+            { stdio: ['pipe', 'pipe', 'inherit'] });
         this.proc.on('exit', (code, sig) => {
             if (!this.closing)
                 failures.push(`the bridge exited (${code ?? sig})`);
@@ -338,28 +346,48 @@ async function cia402(device, bridge) {
     return { walked, moved: feedback.position - start, feedbackPdos: feedback.count };
 }
 
+// The arm controller's own production: heartbeats every 0x1017 ms in operational, SYNC
+// every 0x1006 us (counted over one second, within 10 %).
+async function armProduction(device, bridge) {
+    const hbMs = await device.sdo.upload({ serverId: node, index: 0x1017, dataType: DataType.UNSIGNED16 });
+    const cycleUs = await device.sdo.upload({ serverId: node, index: 0x1006, dataType: DataType.UNSIGNED32 });
+    const start = bridge.frames.length;
+    await sleep(1000);
+    const seen = bridge.frames.slice(start);
+    const beats = seen.filter((m) => m.id === 0x700 + node);
+    const syncs = seen.filter((m) => m.id === 0x80).length;
+    check(beats.length >= 1000 / hbMs - 2 && beats.length <= 1000 / hbMs + 2,
+        `${beats.length} heartbeats in 1 s, expected about ${1000 / hbMs}`);
+    check(beats.every((m) => m.data[0] === 0x05), 'a heartbeat not in operational');
+    const want = 1e6 / cycleUs;
+    check(Math.abs(syncs - want) <= 0.1 * want, `${syncs} SYNCs in 1 s, expected about ${want}`);
+    return { heartbeats: beats.length, syncs, hbMs, cycleUs };
+}
+
 async function main() {
     // node-canopen's own parser reads the EDS (a malformed one throws).
     const eds = Eds.fromFile(edsPath);
     const dcf = Eds.fromFile(resolvedEds(edsPath, node));
-    const device = new Device({ id: masterId });
+    const master = new Device({ id: masterId });
     // The master produces SYNC (0x080), each one sent by the test's control period.
-    device.eds.setSyncCobId(0x80);
-    device.eds.setSyncGenerationEnable(true);
-    device.mapRemoteNode({ id: node, eds: dcf, skipSdo: true });
-    device.eds.addSdoClientParameter(node, 0x600 + node, 0x580 + node);
-    const bridge = new Bridge(bridgePath, device);
-    device.start();
+    master.eds.setSyncCobId(0x80);
+    master.eds.setSyncGenerationEnable(true);
+    master.mapRemoteNode({ id: node, eds: dcf, skipSdo: true, skipPdo: kind !== 'joint-board' });
+    master.eds.addSdoClientParameter(node, 0x600 + node, 0x580 + node);
+    const bridge = new Bridge(bridgePath, master);
+    master.start();
     const bootUp = await bridge.next(0x700 + node, 2000, (m) => m.data[0] === 0x00);
     check(bootUp !== null, 'no boot-up message');
 
     const list = entries(dcf);
-    const reads = await readEverything(device, list);
-    const writes = await writeEverything(device, list);
-    const nmt = await nmtServices(device, bridge);
-    const drive = await cia402(device, bridge);
+    const reads = await readEverything(master, list);
+    const writes = await writeEverything(master, list);
+    const isBoard = kind === 'joint-board';
+    const nmt = isBoard ? await nmtServices(master, bridge) : null;
+    const drive = isBoard ? await cia402(master, bridge) : null;
+    const arm = isBoard ? null : await armProduction(master, bridge);
     bridge.close();
-    device.stop();
+    master.stop();
 
     console.log(`node-canopen ${require('canopen/package.json').version}, EDS ${path.basename(edsPath)} ` +
         `(${[...eds.values()].length} objects), node ${hex(node, 2)}`);
@@ -367,10 +395,16 @@ async function main() {
         `${reads.processData} process data, ${reads.noData} empty error-history entries (0x08000024)`);
     console.log(`  writes: ${writes.accepted} accepted (the default back), ${writes.aborted} aborted ` +
         `with the expected code (out of range, too long, or a PDO rule), ${writes.readOnly} read-only refused`);
-    console.log(`  NMT: ${nmt.join(', ')}`);
-    console.log(`  CiA 402 by PDO: ${drive.walked.join(', ')}; torque moved the joint ` +
-        `${drive.moved} increments; ${drive.feedbackPdos} feedback PDOs; watchdog EMCY 0x8250 ` +
-        'and error reset EMCY 0x0000 seen');
+    if (nmt) {
+        console.log(`  NMT: ${nmt.join(', ')}`);
+        console.log(`  CiA 402 by PDO: ${drive.walked.join(', ')}; torque moved the joint ` +
+            `${drive.moved} increments; ${drive.feedbackPdos} feedback PDOs; watchdog EMCY 0x8250 ` +
+            'and error reset EMCY 0x0000 seen');
+    }
+    else {
+        console.log(`  production: ${arm.heartbeats} heartbeats (0x1017 = ${arm.hbMs} ms, operational) ` +
+            `and ${arm.syncs} SYNCs (0x1006 = ${arm.cycleUs} us) in 1 s`);
+    }
     if (failures.length > 0) {
         console.log(`FAILED (${failures.length}):`);
         for (const f of failures)

@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <numbers>
+#include <vector>
 
 namespace antsm::node {
 namespace {
@@ -155,6 +156,70 @@ TEST_F(ArmBus, AJointEmergencyStopsTheArmAndNamesTheCause) {
   EXPECT_EQ(arm->last_emcy().node, 0x13);
   const Vec3 tau = period();
   EXPECT_EQ(tau, Vec3::Zero());
+}
+
+// The arm controller as a CANopen device on its own bus: a tool on the bus sees its fault as
+// EMCY and reads it, its history and its identity by SDO; the reset is EMCY 0x0000.
+TEST_F(ArmBus, TheArmControllerReportsItsFaultByEmcyAndSdo) {
+  Port& tool = bus.attach();
+  std::vector<hal::Frame> seen;
+  const auto run = [&](int periods) {
+    for (int k = 0; k < periods; ++k) {
+      period();
+      hal::Frame f;
+      while (tool.receive(f)) {
+        seen.push_back(f);
+      }
+    }
+  };
+  const auto sdo_read = [&](std::uint16_t index, std::uint8_t sub) -> std::uint32_t {
+    seen.clear();
+    EXPECT_EQ(tool.send(protocol::SdoServer::upload_request(1, index, sub)),
+              hal::SendResult::kQueued);
+    run(2);
+    for (const auto& f : seen) {
+      if (f.id == protocol::kCobSdoTx + 1 && f.data[0] != 0x80) {
+        return protocol::get_le(f.data, 4, 4);
+      }
+    }
+    ADD_FAILURE() << "no SDO answer for 0x" << std::hex << index << ":" << +sub;
+    return 0;
+  };
+  run(20);
+  EXPECT_EQ(sdo_read(acod::kIdentity, 2), 0x414E5441U);
+  EXPECT_EQ(sdo_read(acod::kArmFault, 0), 0U);
+  seen.clear();
+  joints[2].counts = 7000;  // past the board's software limit: the board's EMCY 0x8612
+  run(3);
+  ASSERT_EQ(arm->fault(), ArmFault::kJointEmergency);
+  const hal::Frame* emcy = nullptr;
+  for (const auto& f : seen) {
+    if (f.id == protocol::kCobEmcy + 1) {
+      emcy = &f;
+    }
+  }
+  ASSERT_NE(emcy, nullptr) << "the arm controller's own EMCY";
+  const auto e = protocol::decode_emcy(*emcy);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->code, 0xFF01);
+  EXPECT_EQ(e->vendor[0], static_cast<std::uint8_t>(ArmFault::kJointEmergency));
+  EXPECT_EQ(e->vendor[1], 0x13);  // the joint
+  EXPECT_EQ(e->vendor[2] | (e->vendor[3] << 8), protocol::emcy_code::kPositionLimit);
+  EXPECT_EQ(sdo_read(acod::kArmFault, 0), static_cast<std::uint32_t>(ArmFault::kJointEmergency));
+  EXPECT_EQ(sdo_read(acod::kErrorRegister, 0), e->error_register);
+  EXPECT_EQ(sdo_read(acod::kPreDefinedErrors, 0), 1U);
+  EXPECT_EQ(sdo_read(acod::kPreDefinedErrors, 1), 0xFF01U);
+  seen.clear();
+  arm->reset();
+  run(1);
+  bool error_reset = false;
+  for (const auto& f : seen) {
+    if (const auto r = protocol::decode_emcy(f); r && r->node == 1) {
+      error_reset =
+          error_reset || (r->code == protocol::emcy_code::kErrorReset && r->error_register == 0);
+    }
+  }
+  EXPECT_TRUE(error_reset);
 }
 
 TEST_F(ArmBus, ALostHeartbeatIsDetected) {

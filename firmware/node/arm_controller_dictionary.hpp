@@ -1,0 +1,241 @@
+// The object dictionary of an arm controller (CiA 301 communication objects and its own
+// diagnostics 0x2000-0x2005), so that a CANopen tool can identify it (0x1000, 0x1008,
+// 0x1018), see how it runs its bus (SYNC producer 0x1005/0x1006, heartbeat producer 0x1017
+// and consumer 0x1016 of its joint boards) and read why it stopped (0x1001, 0x1003,
+// 0x2000). arm_controller_objects() is its one table, from which the dictionary, the EDS
+// (`antsm eds arm-controller`) and the README table are made. Nothing here changes how the
+// controller runs its bus: its configuration (ArmControllerConfig) is set at composition,
+// so these objects are read-only except the error history's reset 0x1003:00.
+#pragma once
+
+#include "firmware/node/firmware_version.hpp"
+#include "firmware/protocol/cob_id.hpp"
+#include "firmware/protocol/object_dictionary.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace antsm::node {
+
+inline constexpr std::size_t kArmControllerObjects = 40;
+using ArmControllerDictionary = protocol::ObjectDictionary<kArmControllerObjects>;
+inline constexpr std::uint8_t kArmErrorHistoryLength = 4;
+inline constexpr std::size_t kArmMaxJoints = 3;  // one shared command PDO
+
+namespace acod {
+inline constexpr std::uint16_t kDeviceType = 0x1000;
+inline constexpr std::uint16_t kErrorRegister = 0x1001;
+inline constexpr std::uint16_t kPreDefinedErrors = 0x1003;
+inline constexpr std::uint16_t kCobIdSync = 0x1005;
+inline constexpr std::uint16_t kCyclePeriod = 0x1006;
+inline constexpr std::uint16_t kDeviceName = 0x1008;
+inline constexpr std::uint16_t kSoftwareVersion = 0x100A;
+inline constexpr std::uint16_t kCobIdEmcy = 0x1014;
+inline constexpr std::uint16_t kConsumerHeartbeat = 0x1016;
+inline constexpr std::uint16_t kProducerHeartbeat = 0x1017;
+inline constexpr std::uint16_t kIdentity = 0x1018;
+inline constexpr std::uint16_t kNmtStartup = 0x1F80;
+inline constexpr std::uint16_t kArmFault = 0x2000;      // ArmFault, 0 none
+inline constexpr std::uint16_t kControlSteps = 0x2001;  // control steps run
+inline constexpr std::uint16_t kOverruns = 0x2002;      // steps begun after the next SYNC was due
+inline constexpr std::uint16_t kStaleSteps = 0x2003;    // steps without every joint's feedback
+inline constexpr std::uint16_t kJointCount = 0x2004;    // joint boards on the bus
+inline constexpr std::uint16_t kCommandCobId = 0x2005;  // the shared command PDO's COB-ID
+// No standardised device profile (CiA 301 7.5.2.1: 0x0000 in the low word).
+inline constexpr std::uint32_t kDeviceTypeNoProfile = 0x00000000;
+inline constexpr std::uint32_t kSyncProducer = 1U << 30U;  // 0x1005 bit 30: generates SYNC
+inline constexpr std::uint32_t kNmtMaster = 0x00000001;    // 0x1F80 bit 0 (CiA 302)
+}  // namespace acod
+
+namespace acentry {
+using protocol::OdKey;
+using protocol::OdTextKey;
+inline constexpr OdKey<std::uint32_t> kDeviceType{acod::kDeviceType};
+inline constexpr OdKey<std::uint8_t> kErrorRegister{acod::kErrorRegister};
+inline constexpr OdKey<std::uint8_t> kErrorCount{acod::kPreDefinedErrors, 0};
+constexpr OdKey<std::uint32_t> error_history(std::uint8_t k) {
+  return OdKey<std::uint32_t>{acod::kPreDefinedErrors, k};
+}
+inline constexpr OdKey<std::uint32_t> kSyncCobId{acod::kCobIdSync};
+inline constexpr OdKey<std::uint32_t> kCyclePeriod{acod::kCyclePeriod};
+inline constexpr OdTextKey kDeviceName{acod::kDeviceName};
+inline constexpr OdTextKey kSoftwareVersion{acod::kSoftwareVersion};
+inline constexpr OdKey<std::uint32_t> kEmcyCobId{acod::kCobIdEmcy};
+inline constexpr OdKey<std::uint8_t> kConsumerEntries{acod::kConsumerHeartbeat, 0};
+constexpr OdKey<std::uint32_t> consumer_heartbeat(std::uint8_t k) {
+  return OdKey<std::uint32_t>{acod::kConsumerHeartbeat, k};
+}
+inline constexpr OdKey<std::uint16_t> kProducerHeartbeat{acod::kProducerHeartbeat};
+inline constexpr OdKey<std::uint8_t> kIdentityEntries{acod::kIdentity, 0};
+inline constexpr OdKey<std::uint32_t> kVendorId{acod::kIdentity, 1};
+inline constexpr OdKey<std::uint32_t> kProductCode{acod::kIdentity, 2};
+inline constexpr OdKey<std::uint32_t> kRevisionNumber{acod::kIdentity, 3};
+inline constexpr OdKey<std::uint32_t> kSerialNumber{acod::kIdentity, 4};
+inline constexpr OdKey<std::uint32_t> kNmtStartup{acod::kNmtStartup};
+inline constexpr OdKey<std::uint8_t> kArmFault{acod::kArmFault};
+inline constexpr OdKey<std::uint32_t> kControlSteps{acod::kControlSteps};
+inline constexpr OdKey<std::uint32_t> kOverruns{acod::kOverruns};
+inline constexpr OdKey<std::uint32_t> kStaleSteps{acod::kStaleSteps};
+inline constexpr OdKey<std::uint8_t> kJointCount{acod::kJointCount};
+inline constexpr OdKey<std::uint32_t> kCommandCobId{acod::kCommandCobId};
+}  // namespace acentry
+
+// What the table needs of an arm controller's configuration (the defaults: the bundled
+// Omni arm, node-ID 1, three boards 0x11-0x13 at 1 kHz).
+struct ArmControllerTable {
+  std::uint32_t vendor_id = 0x00000000;     // unregistered
+  std::uint32_t product_code = 0x414E5441;  // "ANTA"
+  std::uint32_t revision = 0x00010000;
+  std::uint32_t serial = 0;
+  std::uint32_t period_us = 1000;
+  std::uint16_t heartbeat_ms = 100;
+  std::uint16_t joint_heartbeat_timeout_ms = 250;
+  std::uint8_t joints = 3;
+  std::array<std::uint8_t, kArmMaxJoints> joint_nodes{0x11, 0x12, 0x13};
+};
+
+// 0x1016:k, consumer heartbeat time: node-ID in bits 16-23, time in ms in bits 0-15.
+constexpr std::uint32_t consumer_heartbeat_value(const ArmControllerTable& v, std::size_t k) {
+  return k < v.joints
+             ? (static_cast<std::uint32_t>(v.joint_nodes[k]) << 16U) | v.joint_heartbeat_timeout_ms
+             : 0U;
+}
+
+template <typename Row>
+constexpr void arm_controller_objects(const ArmControllerTable& v, std::uint8_t node_id,
+                                      Row&& row) {
+  using enum protocol::OdAccess;
+  using protocol::OdObject;
+  using protocol::od_flag::kNodeRelative;
+  const std::uint32_t node = node_id;
+  row("Device type", acentry::kDeviceType, kConst, acod::kDeviceTypeNoProfile);
+  row("Error register", acentry::kErrorRegister, kReadOnly, 0);
+  row.object("Pre-defined error field", acod::kPreDefinedErrors, OdObject::kArray);
+  row("Number of errors", acentry::kErrorCount, kReadWrite, 0, kArmErrorHistoryLength, 0);
+  row("Standard error field 1", acentry::error_history(1), kReadOnly, 0);
+  row("Standard error field 2", acentry::error_history(2), kReadOnly, 0);
+  row("Standard error field 3", acentry::error_history(3), kReadOnly, 0);
+  row("Standard error field 4", acentry::error_history(4), kReadOnly, 0);
+  row("COB-ID SYNC", acentry::kSyncCobId, kReadOnly, acod::kSyncProducer | protocol::kCobSync);
+  row("Communication cycle period", acentry::kCyclePeriod, kReadOnly, v.period_us);
+  row("Manufacturer device name", acentry::kDeviceName, "antsm arm controller");
+  row("Manufacturer software version", acentry::kSoftwareVersion, kFirmwareVersion);
+  row("COB-ID EMCY", acentry::kEmcyCobId, kReadOnly, protocol::kCobEmcy + node, kNodeRelative);
+  row.object("Consumer heartbeat time", acod::kConsumerHeartbeat, OdObject::kArray);
+  row("Highest sub-index supported", acentry::kConsumerEntries, kConst, kArmMaxJoints,
+      kArmMaxJoints, kArmMaxJoints);
+  row("Consumer heartbeat time 1", acentry::consumer_heartbeat(1), kReadOnly,
+      consumer_heartbeat_value(v, 0));
+  row("Consumer heartbeat time 2", acentry::consumer_heartbeat(2), kReadOnly,
+      consumer_heartbeat_value(v, 1));
+  row("Consumer heartbeat time 3", acentry::consumer_heartbeat(3), kReadOnly,
+      consumer_heartbeat_value(v, 2));
+  row("Producer heartbeat time", acentry::kProducerHeartbeat, kReadOnly, v.heartbeat_ms);
+  row.object("Identity object", acod::kIdentity, OdObject::kRecord);
+  row("Highest sub-index supported", acentry::kIdentityEntries, kConst, 4, 4, 4);
+  row("Vendor-ID", acentry::kVendorId, kReadOnly, v.vendor_id);
+  row("Product code", acentry::kProductCode, kReadOnly, v.product_code);
+  row("Revision number", acentry::kRevisionNumber, kReadOnly, v.revision);
+  row("Serial number", acentry::kSerialNumber, kReadOnly, v.serial);
+  row("NMT startup", acentry::kNmtStartup, kConst, acod::kNmtMaster);
+  row("Arm fault (0 none)", acentry::kArmFault, kReadOnly, 0, 6, 0);
+  row("Control steps", acentry::kControlSteps, kReadOnly, 0);
+  row("Loop overruns", acentry::kOverruns, kReadOnly, 0);
+  row("Stale-feedback steps", acentry::kStaleSteps, kReadOnly, 0);
+  row("Joint boards", acentry::kJointCount, kConst, 1, kArmMaxJoints, v.joints);
+  row("COB-ID of the shared command PDO", acentry::kCommandCobId, kConst,
+      protocol::kCobRpdo1 + node, kNodeRelative);
+}
+
+inline constexpr std::uint8_t kArmTableNodeId = 1;
+
+inline constexpr std::size_t kArmControllerRows = [] {
+  std::size_t n = 0;
+  arm_controller_objects(ArmControllerTable{}, kArmTableNodeId,
+                         protocol::OdRows{[&n](const protocol::OdRow& /*r*/) { ++n; }});
+  return n;
+}();
+
+constexpr std::array<protocol::OdRow, kArmControllerRows> arm_controller_table(
+    const ArmControllerTable& v = {}, std::uint8_t node_id = kArmTableNodeId) {
+  std::array<protocol::OdRow, kArmControllerRows> rows{};
+  std::size_t k = 0;
+  arm_controller_objects(v, node_id,
+                         protocol::OdRows{[&](const protocol::OdRow& r) { rows[k++] = r; }});
+  return rows;
+}
+static_assert(protocol::od_table_valid(arm_controller_table()));
+
+// Sealed: the controller publishes its diagnostics through slots found once.
+inline ArmControllerDictionary sealed_arm_controller_dictionary(const ArmControllerTable& v,
+                                                                std::uint8_t node_id) {
+  ArmControllerDictionary d;
+  arm_controller_objects(v, node_id, protocol::OdRows{[&](const protocol::OdRow& r) {
+                           if (!r.header) {
+                             d.add(r.entry, r.text);
+                           }
+                         }});
+  d.seal();
+  return d;
+}
+
+// Where the controller's published diagnostics sit in its sealed dictionary.
+struct ArmControllerSlots {
+  protocol::OdSlot<std::uint8_t> error_register;
+  protocol::OdSlot<std::uint8_t> error_count;
+  std::array<protocol::OdSlot<std::uint32_t>, kArmErrorHistoryLength> error_history{};
+  protocol::OdSlot<std::uint8_t> fault;
+  protocol::OdSlot<std::uint32_t> control_steps;
+  protocol::OdSlot<std::uint32_t> overruns;
+  protocol::OdSlot<std::uint32_t> stale_steps;
+};
+
+inline ArmControllerSlots find_arm_controller_slots(const ArmControllerDictionary& d) {
+  ArmControllerSlots s;
+  s.error_register = d.slot(acentry::kErrorRegister);
+  s.error_count = d.slot(acentry::kErrorCount);
+  for (std::uint8_t k = 0; k < kArmErrorHistoryLength; ++k) {
+    s.error_history[k] = d.slot(acentry::error_history(static_cast<std::uint8_t>(k + 1)));
+  }
+  s.fault = d.slot(acentry::kArmFault);
+  s.control_steps = d.slot(acentry::kControlSteps);
+  s.overruns = d.slot(acentry::kOverruns);
+  s.stale_steps = d.slot(acentry::kStaleSteps);
+  return s;
+}
+
+// 0x1003, newest at sub 1, as the joint board keeps it.
+inline void record_arm_error(ArmControllerDictionary& d, const ArmControllerSlots& s,
+                             std::uint16_t code) {
+  for (std::size_t k = kArmErrorHistoryLength - 1; k > 0; --k) {
+    d.publish(s.error_history[k], d.get(s.error_history[k - 1]));
+  }
+  d.publish(s.error_history[0], std::uint32_t{code});
+  const std::uint8_t n = d.get(s.error_count);
+  d.publish(s.error_count, static_cast<std::uint8_t>(n < kArmErrorHistoryLength ? n + 1 : n));
+}
+
+// A client's say: 0x1003:00 takes only 0, which clears the history; entries beyond the
+// number of errors have no data (0x08000024). Everything else is read-only or const.
+struct ArmControllerAccess {
+  ArmControllerDictionary* od;
+  protocol::OdResult may_read(const protocol::OdEntry& e) const {
+    return e.index == acod::kPreDefinedErrors && e.sub > od->get(acentry::kErrorCount)
+               ? protocol::OdResult::kNoData
+               : protocol::OdResult::kOk;
+  }
+  static protocol::OdResult may_write(const protocol::OdEntry& e, std::int64_t v) {
+    return e.index == acod::kPreDefinedErrors && v != 0 ? protocol::OdResult::kInvalidValue
+                                                        : protocol::OdResult::kOk;
+  }
+  void written(const protocol::OdEntry& e) const {
+    if (e.index == acod::kPreDefinedErrors) {
+      for (std::uint8_t k = 1; k <= kArmErrorHistoryLength; ++k) {
+        od->set(acod::kPreDefinedErrors, k, 0);
+      }
+    }
+  }
+};
+
+}  // namespace antsm::node

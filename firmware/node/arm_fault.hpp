@@ -1,0 +1,47 @@
+// Why an arm controller stopped its arm (ArmFault, latched until reset()), and how it says so
+// on the bus: the EMCY code and error-register bits of each fault (CiA 301 Table 21; 0xFF01
+// and 0xFF02 are device-specific: a joint board's own report).
+#pragma once
+
+#include "firmware/protocol/emcy.hpp"
+
+#include <cstdint>
+
+namespace antsm::node {
+
+enum class ArmFault : std::uint8_t {
+  kNone,
+  kJointEmergency,   // a joint board sent an EMCY (code in last_emcy())
+  kJointFaultState,  // a statusword shows fault or fault reaction
+  kHeartbeatLost,
+  kJointRebooted,
+  kStaleFeedback,     // a control step without every joint's feedback of this period
+  kNonFiniteCommand,  // the role returned a non-finite torque
+};
+
+struct ArmEmcy {
+  std::uint16_t code = 0;
+  std::uint8_t error_register = 0;
+};
+
+constexpr ArmEmcy arm_controller_emcy(ArmFault f) {
+  using namespace protocol::error_register;
+  switch (f) {
+    case ArmFault::kNone:
+      return {};
+    case ArmFault::kJointEmergency:
+      return {0xFF01, kGeneric | kManufacturer};
+    case ArmFault::kJointFaultState:
+      return {0xFF02, kGeneric | kManufacturer};
+    case ArmFault::kHeartbeatLost:
+    case ArmFault::kJointRebooted:  // an unexpected boot-up: the heartbeat protocol's event
+      return {protocol::emcy_code::kHeartbeatError, kGeneric | kCommunication};
+    case ArmFault::kStaleFeedback:  // the feedback PDOs are this node's RPDOs
+      return {protocol::emcy_code::kRpdoTimeout, kGeneric | kCommunication};
+    case ArmFault::kNonFiniteCommand:
+      return {protocol::emcy_code::kSoftwareError, kGeneric | kManufacturer};
+  }
+  return {0xFF00, kGeneric};
+}
+
+}  // namespace antsm::node
