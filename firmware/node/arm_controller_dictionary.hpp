@@ -166,8 +166,16 @@ constexpr std::array<protocol::OdRow, kArmControllerRows> arm_controller_table(
   return rows;
 }
 static_assert(protocol::od_table_valid(arm_controller_table()));
+static_assert([] {
+  std::size_t entries = 0;
+  for (const protocol::OdRow& r : arm_controller_table()) {
+    entries += r.header ? 0U : 1U;
+  }
+  return entries <= kArmControllerObjects;
+}());
 
-// Sealed: the controller publishes its diagnostics through slots found once.
+// Sealed: the controller publishes its diagnostics through slots found once. The table fits
+// (asserted above), so only a bad node-ID could leave it incomplete: then every read is 0.
 inline ArmControllerDictionary sealed_arm_controller_dictionary(const ArmControllerTable& v,
                                                                 std::uint8_t node_id) {
   ArmControllerDictionary d;

@@ -1,15 +1,11 @@
-// The joint-board node application (one per joint): a CANopen slave with the NMT state
-// machine, heartbeat producer, SDO server (expedited and segmented) over its dictionary
-// (joint_board_dictionary.hpp) with the board's rules between objects
-// (joint_board_access.hpp), EMCY producer with the error history (joint_board_errors.hpp),
-// and a CiA 402 drive in cyclic synchronous torque mode with its velocity estimate
-// (joint_velocity.hpp). A plain object: the caller delivers frames (on_frame), time
-// (on_tick) and the fast loop's samples (on_sample); it owns no thread and no socket, so it
-// runs unchanged in the SIL, on vcan0 and on the MCU. What it does in each control period,
-// its watchdog, reactions and limits: firmware/node/README.md.
-// Parameters are read through typed keys into JointBoardParameters
-// (joint_board_parameters.hpp), again whenever the dictionary's revision moves; the process
-// data are published through slots found once. Neither path searches the dictionary.
+// The joint-board node application (one per joint): a CANopen slave (NMT, heartbeat, SDO
+// over its dictionary joint_board_dictionary.hpp with the rules of joint_board_access.hpp,
+// EMCY with joint_board_errors.hpp) and a CiA 402 drive in cyclic synchronous torque mode
+// (velocity: joint_velocity.hpp). A plain object: the caller delivers frames, time and the
+// fast loop's samples; no thread, no socket, so it runs unchanged in the SIL, on vcan0 and
+// on the MCU. Its control period, watchdog, reactions and limits: firmware/node/README.md.
+// Parameters are read through typed keys into JointBoardParameters again whenever the
+// dictionary's revision moves; process data are published through slots found once.
 #pragma once
 
 #include "firmware/node/joint_board_access.hpp"
@@ -40,6 +36,7 @@ class JointBoard {
         io_(io),
         nmt_(node_id),
         sdo_(node_id),
+        defaults_(d),
         od_(sealed_joint_board_dictionary(node_id, d)),
         pdo_(find_joint_board_process_data(od_)),
         params_(read_joint_board_parameters(od_)),
@@ -53,7 +50,9 @@ class JointBoard {
     refresh();
     io_.apply_torque(0.0F);
     applied_nm_ = 0.0F;
+    sdo_.abandon();
     last_sync_ns_ = now;
+    last_command_ns_ = now;
     power_ = protocol::PowerStateMachine{};
     if (dictionary_ok_) {
       power_.initialised();
@@ -73,6 +72,8 @@ class JointBoard {
     const protocol::NmtResult n = nmt_.on_frame(f);
     if (n == protocol::NmtResult::kResetNodeRequested ||
         n == protocol::NmtResult::kResetCommRequested) {
+      restore_power_on_values(od_, defaults_, nmt_.node_id(),
+                              n == protocol::NmtResult::kResetCommRequested);
       boot(now);
       return;
     }
@@ -106,21 +107,25 @@ class JointBoard {
     }
   }
 
-  // Heartbeat production and the time-based watchdog; call at least every millisecond.
-  // Without this check a master that stopped sending SYNC would leave the last torque
-  // applied, since the period-counting watchdog only advances on SYNC.
+  // Heartbeat and the time-based watchdog (the counting one needs SYNC); call every ms.
   void on_tick(TimeNs now) {
     refresh();
     heartbeat_.set_period_ms(params_.heartbeat_ms);
     if (heartbeat_.due(now)) {
       send(protocol::heartbeat_frame(nmt_.node_id(), nmt_.state()));
     }
-    if (const auto a = sdo_.poll(now)) {
+    if (!nmt_.sdo_allowed()) {
+      sdo_.abandon();  // stopped: no SDO, not even an abort
+    } else if (const auto a = sdo_.poll(now)) {
       send(*a);
     }
+    // No command, or no SYNC (an event-driven command would otherwise re-apply torque on a
+    // stale angle after every zeroing below), for (0x2120 + 1) periods faults the drive.
     const TimeNs allowed = params_.watchdog_ns;
     if (power_.torque_enabled() && now - last_command_ns_ > allowed) {
-      watchdog_expired(now);
+      watchdog_expired(now, protocol::emcy_code::kRpdoTimeout);
+    } else if (power_.torque_enabled() && now - last_sync_ns_ > allowed) {
+      watchdog_expired(now, protocol::emcy_code::kSyncLost);
     }
     // Without SYNC the velocity is not sampled, so a viscous brake would act on a stale
     // value (and keep pushing once the joint stops): whatever the state, a board that has
@@ -137,7 +142,7 @@ class JointBoard {
   void on_sample(TimeNs now) {
     refresh();
     velocity_.sample(io_.encoder_counts(), now, params_.counts_to_rad, params_.velocity_filter_s);
-    measured_velocity();
+    velocity_.measure(io_);
   }
 
   protocol::NmtState nmt_state() const { return nmt_.state(); }
@@ -149,8 +154,7 @@ class JointBoard {
   float velocity_rad_s() const { return velocity_.rad_s(); }
 
  private:
-  // What a client's write changes elsewhere (joint_board_access.hpp); writing 0 to
-  // 0x1003:00 deletes the history.
+  // What a client's write changes elsewhere (joint_board_access.hpp; 0x1003:00 = 0 clears).
   void after_write(const protocol::OdEntry& e) {
     if (e.index == od::kPreDefinedErrors) {
       clear_error_history(od_, pdo_);
@@ -172,20 +176,11 @@ class JointBoard {
     void written(const protocol::OdEntry& e) const { board->after_write(e); }
   };
 
-  // Any write but the board's own process data moves the revision: only then are the
-  // parameters read again, so a write takes effect at the next use without a search per use.
+  // Any write but the board's own process data moves the revision: parameters read again.
   void refresh() {
     if (od_.revision() != params_revision_) {
       params_ = read_joint_board_parameters(od_);
       params_revision_ = od_.revision();
-    }
-  }
-
-  void measured_velocity() {
-    if constexpr (hal::JointVelocitySensor<Io>) {
-      if (io_.velocity_valid()) {
-        velocity_.measured(io_.velocity_rad_s());
-      }
     }
   }
 
@@ -215,8 +210,7 @@ class JointBoard {
     publish_statusword();
   }
 
-  // From the command PDO or an SDO write of 0x6040 (allowed in every state: a command, not
-  // a parameter).
+  // From the command PDO or an SDO write of 0x6040 (a command: allowed in every state).
   void on_controlword(std::uint16_t cw) {
     const bool faulted = power_.state() == protocol::PowerState::kFault;
     power_.on_controlword(cw);
@@ -239,7 +233,7 @@ class JointBoard {
       counts = io_.encoder_counts();
       velocity_.from_sync(counts, last_counts_, last_counts_valid_, params_.counts_to_rad,
                           params_.cycle_s);
-      measured_velocity();
+      velocity_.measure(io_);
     }
     last_counts_ = counts;
     last_counts_valid_ = true;
@@ -262,9 +256,8 @@ class JointBoard {
     }
   }
 
-  // NMT left operational (stop, pre-operational): no process data means no torque. As with
-  // abort connection option code 2 (0x6007, disable voltage) the drive goes to switch on
-  // disabled and forgets its target, so a later start needs the enable sequence again.
+  // NMT left operational: no process data, no torque. As abort connection option 2 (0x6007)
+  // the drive goes to switch on disabled and forgets its target: a start needs enabling.
   void leave_operational() {
     io_.apply_torque(0.0F);
     applied_nm_ = 0.0F;
@@ -285,21 +278,22 @@ class JointBoard {
     if (++periods_without_command_ <= params_.watchdog_periods) {
       return;
     }
-    watchdog_expired(now);
+    watchdog_expired(now, protocol::emcy_code::kRpdoTimeout);
   }
 
-  void watchdog_expired(TimeNs now) {
+  void watchdog_expired(TimeNs now, std::uint16_t code) {
     ++counters_.watchdog_expiries;
     power_.fault();
-    emergency(protocol::emcy_code::kRpdoTimeout,
-              protocol::error_register::kGeneric | protocol::error_register::kCommunication, now);
+    emergency(code, protocol::error_register::kGeneric | protocol::error_register::kCommunication,
+              now);
     power_.fault_reacted();  // the reaction below is applied in this same period
-    // A communication error: the error behaviour 0x1029:1 (CiA 301 7.5.2.32).
-    if (nmt_.state() == protocol::NmtState::kOperational &&
-        params_.communication_error != od::kErrorNoStateChange) {
-      nmt_.enter(params_.communication_error == od::kErrorToStopped
-                     ? protocol::NmtState::kStopped
-                     : protocol::NmtState::kPreOperational);
+    // A communication error: 0x1029:1 (CiA 301 7.5.2.32), 0 from operational, 2 from any.
+    const std::uint8_t behaviour = params_.communication_error;
+    const bool operational = nmt_.state() == protocol::NmtState::kOperational;
+    if (behaviour == od::kErrorToStopped ||
+        (behaviour == od::kErrorToPreOperational && operational)) {
+      nmt_.enter(behaviour == od::kErrorToStopped ? protocol::NmtState::kStopped
+                                                  : protocol::NmtState::kPreOperational);
       leave_operational();
     }
   }
@@ -324,6 +318,9 @@ class JointBoard {
     if (outside_limit_ && !limit_reported_) {
       ++counters_.limit_events;
       emergency(protocol::emcy_code::kPositionLimit, protocol::error_register::kGeneric, now);
+    } else if (!outside_limit_ && limit_reported_ &&
+               power_.state() != protocol::PowerState::kFault) {
+      error_reset();  // back inside the limits: the error is gone
     }
     limit_reported_ = outside_limit_;
     applied_nm_ = tau;
@@ -340,8 +337,9 @@ class JointBoard {
       info |= protocol::statusword::kInternalLimit;
     }
     od_.publish(pdo_.statusword, power_.statusword(info));
+    const std::uint8_t limit = outside_limit_ ? protocol::error_register::kGeneric : 0;
     od_.publish(pdo_.error_register,
-                power_.state() == protocol::PowerState::kFault ? error_register_ : std::uint8_t{0});
+                power_.state() == protocol::PowerState::kFault ? error_register_ : limit);
   }
 
   void emergency(std::uint16_t code, std::uint8_t reg, TimeNs /*now*/) {
@@ -350,8 +348,7 @@ class JointBoard {
     record_error(od_, pdo_, code, params_.command_slot);
     send_emcy(code, reg);
   }
-  // The fault cleared (fault reset): EMCY 0x0000 with the error register now 0, as CiA 301
-  // 7.2.7.1 asks when a device leaves its error state. The history keeps the faults.
+  // A fault reset: EMCY 0x0000, error register 0 (CiA 301 7.2.7.1); the history stays.
   void error_reset() {
     error_register_ = 0;
     od_.publish(pdo_.error_register, std::uint8_t{0});
@@ -376,6 +373,7 @@ class JointBoard {
   protocol::SdoServer sdo_;
   protocol::PowerStateMachine power_{};
   protocol::HeartbeatProducer heartbeat_{};
+  JointBoardDefaults defaults_;  // the power-on values an NMT reset restores
   JointBoardDictionary od_;
   JointBoardProcessData pdo_;
   JointBoardParameters params_;

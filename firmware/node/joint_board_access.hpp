@@ -16,9 +16,13 @@
 //    implement (0x06040043): for the command PDO three INT16 slots, one of them 0x6071 (its
 //    position becomes 0x2124), the others the dummy 0x0003, then 0x6040; for the feedback PDO
 //    exactly 0x6064, 0x2110, 0x6041;
+//  - a TPDO made valid must forbid RTR (bit 30 set): the board answers no remote frame;
+//  - the command slot 0x2124 rewrites the RPDO mapping: only while a mapping could be written
+//    (0x06010000);
 //  - the RPDO transmission types 241-253 are reserved (0x06090030);
 //  - the event timer 0x1400:05 sets the watchdog 0x2120 to the longest that trips within
-//    it: at least one SYNC period more than one period (0x06090032 below), at most 255.
+//    it: at least one SYNC period more than one period (0x06090032 below), at most 255; a
+//    cycle period 0x1006 that would take 0x2120 out of 1..255 is refused (0x06040043).
 #pragma once
 
 #include "firmware/node/joint_board_dictionary.hpp"
@@ -60,6 +64,9 @@ constexpr OdResult check_cob_id(CobRole role, std::uint32_t now, std::uint32_t v
   const bool valid_then = (v & od::kCobInvalid) == 0;
   if (valid_then && restricted_can_id(id)) {
     return OdResult::kInvalidValue;
+  }
+  if (role == CobRole::kTpdo && valid_then && (v & od::kCobBit30) == 0) {
+    return OdResult::kInvalidValue;  // RTR allowed: the board answers no remote frame
   }
   if (valid_now && valid_then && id != (now & od::kCobCanIdMask)) {
     return OdResult::kInvalidValue;  // disable (bit 31) first, then move
@@ -131,9 +138,13 @@ inline OdResult check_mapping(const JointBoardDictionary& d, const protocol::OdE
     return count != 0 ? OdResult::kUnsupportedAccess
                       : check_mapped_object(d, static_cast<std::uint32_t>(v), rpdo);
   }
+  const std::uint8_t want = rpdo ? kRpdo1MappedObjects : kTpdo1MappedObjects;
+  if (v > want) {
+    return OdResult::kValueTooHigh;  // the policy is asked before the entry's range
+  }
   std::uint32_t bits = 0;
   for (std::int64_t n = 1; n <= v; ++n) {
-    const auto k = static_cast<std::uint8_t>(n);  // v is within 0..4 (the entry's range)
+    const auto k = static_cast<std::uint8_t>(n);
     const std::uint32_t m = rpdo ? d.get(entry::rpdo1_map(k)) : d.get(entry::tpdo1_map(k));
     if (check_mapped_object(d, m, rpdo) != OdResult::kOk) {
       return OdResult::kCannotMap;
@@ -146,7 +157,6 @@ inline OdResult check_mapping(const JointBoardDictionary& d, const protocol::OdE
   if (v == 0) {
     return OdResult::kOk;  // no mapping: the PDO stays unused
   }
-  const std::uint8_t want = rpdo ? kRpdo1MappedObjects : kTpdo1MappedObjects;
   const bool layout = v == want && (rpdo ? rpdo_layout_slot(d) >= 0 : tpdo_layout_ok(d));
   return layout ? OdResult::kOk : OdResult::kIncompatible;
 }
@@ -174,6 +184,9 @@ inline OdResult joint_board_may_write(const JointBoardDictionary& d, const proto
   if (torque_enabled && e.index != od::kControlword) {
     return OdResult::kDeviceState;  // the controlword is a command: a master may disable
   }
+  if (v < e.min || v > e.max) {
+    return OdResult::kOk;  // out of the entry's range: the dictionary says so (0x0609003x)
+  }
   const auto raw = static_cast<std::uint32_t>(v);
   switch (e.index) {
     case od::kPreDefinedErrors:
@@ -198,6 +211,17 @@ inline OdResult joint_board_may_write(const JointBoardDictionary& d, const proto
                         : OdResult::kOk;
     case od::kRpdo1Mapping:
       return check_mapping(d, e, v, true);
+    case od::kCommandSlot:  // it rewrites the RPDO mapping: the same rule as a mapping write
+      return (d.get(entry::kRpdo1CobId) & od::kCobInvalid) != 0 ||
+                     d.get(entry::kRpdo1MappedCount) == 0
+                 ? OdResult::kOk
+                 : OdResult::kUnsupportedAccess;
+    case od::kCyclePeriod:  // the event timer stays, the watchdog periods follow
+      return watchdog_from_event_timer(d.get(entry::kRpdo1EventTimer),
+                                       static_cast<std::uint32_t>(v))
+                         .result == OdResult::kOk
+                 ? OdResult::kOk
+                 : OdResult::kIncompatible;
     case od::kTpdo1Mapping:
       return check_mapping(d, e, v, false);
     default:
@@ -206,14 +230,19 @@ inline OdResult joint_board_may_write(const JointBoardDictionary& d, const proto
 }
 
 // Objects that state one thing in two forms follow a client's write of either: the event
-// timer 0x1400:05 sets the watchdog periods 0x2120 (the longest that trips within it), a
-// write of 0x2120 or 0x1006 sets the event timer (rounded up to whole ms); a complete RPDO
-// mapping sets the command slot 0x2124, and a write of 0x2124 rewrites the mapping.
+// timer 0x1400:05 (and a new cycle period 0x1006, which keeps it) sets the watchdog periods
+// 0x2120 to the longest that trips within it; a write of 0x2120 sets the event timer,
+// rounded up to whole ms (below a 1 ms cycle a read-back timer written again may lengthen
+// the watchdog by the rounding); a complete RPDO mapping sets the command slot 0x2124, and
+// a write of 0x2124 rewrites the mapping.
 inline void follow_write(JointBoardDictionary& d, const protocol::OdEntry& e) {
   const std::uint32_t cycle_us = d.get(entry::kCyclePeriod);
   if (e.index == od::kRpdo1Communication && e.sub == 5) {
     d.set(entry::kWatchdogPeriods, watchdog_from_event_timer(e.value, cycle_us).periods);
-  } else if (e.index == od::kWatchdogPeriods || e.index == od::kCyclePeriod) {
+  } else if (e.index == od::kCyclePeriod) {
+    d.set(entry::kWatchdogPeriods,
+          watchdog_from_event_timer(d.get(entry::kRpdo1EventTimer), cycle_us).periods);
+  } else if (e.index == od::kWatchdogPeriods) {
     d.set(entry::kRpdo1EventTimer, rpdo_event_timer_ms(d.get(entry::kWatchdogPeriods), cycle_us));
   } else if (e.index == od::kRpdo1Mapping && e.sub == 0 && e.value == kRpdo1MappedObjects) {
     d.set(entry::kCommandSlot, static_cast<std::uint8_t>(rpdo_layout_slot(d)));

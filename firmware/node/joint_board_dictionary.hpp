@@ -336,15 +336,33 @@ static_assert([] {
   return entries <= kJointBoardObjects;
 }());
 
+// What the board does with each row of its table: add it to a new dictionary, or restore
+// its value after an NMT reset (communication objects only, or all). One type for both, so
+// the table's code is in the image once.
+struct JointBoardTableUse {
+  JointBoardDictionary* d = nullptr;
+  bool restore = false;
+  bool communication_only = false;
+  bool ok = true;
+  void operator()(const protocol::OdRow& r) {
+    const protocol::OdEntry& e = r.entry;
+    if (r.header) {
+      return;
+    }
+    if (!restore) {
+      ok = d->add(e, r.text) && ok;
+    } else if (e.type != protocol::OdType::kVisibleString &&
+               (!communication_only || e.index < 0x2000)) {
+      d->set(e.index, e.sub, e.value);
+    }
+  }
+};
+
 inline bool build_joint_board_dictionary(JointBoardDictionary& d, const JointBoardDefaults& v,
                                          std::uint8_t node_id = kTableNodeId) {
-  bool ok = true;
-  joint_board_objects(v, node_id, protocol::OdRows{[&](const protocol::OdRow& r) {
-                        if (!r.header) {
-                          ok = d.add(r.entry, r.text) && ok;
-                        }
-                      }});
-  return ok && d.ok();
+  protocol::OdRows<JointBoardTableUse> rows{JointBoardTableUse{&d}};
+  joint_board_objects(v, node_id, rows);
+  return rows.f.ok && d.ok();
 }
 
 // The board's dictionary, sealed, so the slots found in it stay where they point. A failed
@@ -358,6 +376,15 @@ inline JointBoardDictionary sealed_joint_board_dictionary(std::uint8_t node_id,
   }
   od.seal();
   return od;
+}
+
+// An NMT reset's restore (CiA 301 7.2.8.3.2): reset communication the communication objects
+// 0x1000-0x1FFF, reset node every object, to the table's values for these defaults (row by
+// row: no second dictionary on the stack); the board's process data follow at its boot.
+inline void restore_power_on_values(JointBoardDictionary& od, const JointBoardDefaults& v,
+                                    std::uint8_t node_id, bool communication_only) {
+  protocol::OdRows<JointBoardTableUse> rows{JointBoardTableUse{&od, true, communication_only}};
+  joint_board_objects(v, node_id, rows);
 }
 
 }  // namespace antsm::node

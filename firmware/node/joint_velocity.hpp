@@ -6,6 +6,7 @@
 #pragma once
 
 #include "firmware/math/types.hpp"
+#include "hal/joint_io.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -43,6 +44,15 @@ class JointVelocity {
   }
   // A velocity sensor's value (non-finite reads 0).
   void measured(float v) { velocity_ = std::isfinite(v) ? v : 0.0F; }
+  // The joint's own velocity, if it measures one and it is valid now.
+  template <hal::JointIo Io>
+  void measure(Io& io) {
+    if constexpr (hal::JointVelocitySensor<Io>) {
+      if (io.velocity_valid()) {
+        measured(io.velocity_rad_s());
+      }
+    }
+  }
 
   float rad_s() const { return velocity_; }
 

@@ -21,6 +21,7 @@ inline constexpr std::uint16_t kHeartbeatError = 0x8130;   // life guard / heart
 inline constexpr std::uint16_t kRecoveredBusOff = 0x8140;  // recovered from bus off
 inline constexpr std::uint16_t kPdoLengthError = 0x8210;   // PDO not processed: length
 inline constexpr std::uint16_t kRpdoTimeout = 0x8250;      // RPDO timeout (watchdog)
+inline constexpr std::uint16_t kSyncLost = 0x8100;         // communication: no SYNC (watchdog)
 inline constexpr std::uint16_t kPositionLimit = 0x8612;    // CiA 402: reference limit
 inline constexpr std::uint16_t kSensorError = 0x7300;      // sensor (encoder) fault
 inline constexpr std::uint16_t kSoftwareError = 0x6100;    // internal software

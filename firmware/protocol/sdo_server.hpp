@@ -8,7 +8,8 @@
 //                      -> server 0x60 idx sub; or segmented: client 0x21 idx sub size (0x20:
 //                      none indicated) -> 0x60, then segments 0x0t.. -> 0x20/0x30;
 //   abort:             0x80 idx sub code (u32), CiA 301 Table 22.
-// One transfer at a time: a new initiate replaces an unfinished one (as CANopenNode does), a
+// One transfer at a time: a new initiate replaces an unfinished one (a client that timed out
+// starts again without an abort; CANopenNode aborts the new request instead), a
 // segment with the wrong toggle bit aborts it (0x05030000), a segment without a transfer is
 // answered 0x05040001, and a transfer without a request for kTimeoutNs is aborted by poll()
 // (0x05040000). A segmented download is written when its last segment arrives, with the same
@@ -101,6 +102,10 @@ class SdoServer {
     return abort(index_, sub_, sdo_abort::kTimeout);
   }
 
+  // The node reset its communication (or left the states with SDO): any transfer is dropped
+  // without an answer, as the client's own timeout will tell it.
+  void abandon() { state_ = State::kIdle; }
+
   bool transfer_in_progress() const { return state_ != State::kIdle; }
   const SdoCounters& counters() const { return counters_; }
 
@@ -110,6 +115,7 @@ class SdoServer {
   }
   static CanFrame download_request(std::uint8_t node, std::uint16_t index, std::uint8_t sub,
                                    std::uint32_t raw, std::size_t bytes) {
+    bytes = bytes < 1 ? 1 : (bytes > 4 ? 4 : bytes);  // an expedited download carries 1-4
     CanFrame f = frame(kCobSdoRx + node, static_cast<std::uint8_t>(0x23U | ((4U - bytes) << 2U)),
                        index, sub);
     put_le(f.data, 4, bytes, raw);
@@ -146,13 +152,12 @@ class SdoServer {
   }
   std::uint8_t toggle_bit() const { return toggle_ ? 0x10U : 0x00U; }
   // A segment of the other kind ends the transfer in progress (named in the abort); one
-  // without a transfer is answered with what its bytes 1-3 say.
-  CanFrame stray_segment(const CanFrame& req) {
+  // without a transfer names no object (a segment's bytes 1-7 are data, not a multiplexer).
+  CanFrame stray_segment() {
     if (state_ != State::kIdle) {
       return abort(index_, sub_, sdo_abort::kCommandSpecifier);
     }
-    return abort(static_cast<std::uint16_t>(get_le(req.data, 1, 2)), req.data[3],
-                 sdo_abort::kCommandSpecifier);
+    return abort(0, 0, sdo_abort::kCommandSpecifier);
   }
 
   template <std::size_t N, OdAccessPolicy P>
@@ -188,7 +193,7 @@ class SdoServer {
 
   CanFrame upload_segment(const CanFrame& req) {
     if (state_ != State::kUpload) {
-      return stray_segment(req);
+      return stray_segment();
     }
     if ((req.data[0] & 0x10U) != toggle_bit()) {
       return abort(index_, sub_, sdo_abort::kToggleBit);
@@ -235,7 +240,7 @@ class SdoServer {
   template <std::size_t N, OdAccessPolicy P>
   CanFrame download_segment(ObjectDictionary<N>& od, const CanFrame& req, const P& policy) {
     if (state_ != State::kDownload) {
-      return stray_segment(req);
+      return stray_segment();
     }
     const std::uint8_t cmd = req.data[0];
     if ((cmd & 0x10U) != toggle_bit()) {

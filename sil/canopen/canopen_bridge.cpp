@@ -153,7 +153,7 @@ class Bridge {
   // joints and boards up to now, write what they sent. False at the end of input.
   bool pass() {
     const bool open = read_input();
-    deliver_lines();
+    // The steps due first, then the frames at the present time: the nodes see time advance.
     for (const TimeNs t = now_ns(); t >= next_step_; next_step_ += kStepNs) {
       if (arm_) {
         arm_->on_tick(next_step_);
@@ -164,6 +164,7 @@ class Bridge {
         nodes_[k]->on_tick(next_step_);
       }
     }
+    deliver_lines();
     if (!out_.empty()) {
       std::cout.write(out_.data(), static_cast<std::streamsize>(out_.size()));
       std::cout.flush();
@@ -240,13 +241,23 @@ int run(int argc, char** argv) {
   app.add_option("--device", device, "joint-board or arm-controller")
       ->check(CLI::IsMember({"joint-board", "arm-controller"}));
   int boards = 1;
-  int first_node = 0x11;
+  int first_node = 0;
   app.add_option("--boards", boards, "joint boards, command slots 0, 1, 2")
       ->check(CLI::Range(1, 3));
-  app.add_option("--node", first_node, "the node-ID (of the first board: the others follow)")
+  app.add_option("--node", first_node,
+                 "the node-ID (of the first board: the others follow); default 0x11, or 1")
       ->check(CLI::Range(1, 125));
   CLI11_PARSE(app, argc, argv);
-  Bridge bridge(device == "arm-controller", boards, first_node);
+  const bool arm = device == "arm-controller";
+  if (first_node == 0) {
+    first_node = arm ? 0x01 : 0x11;  // the bundled arm's node-IDs
+  }
+  if (arm && (first_node >= 0x11 && first_node <= 0x13)) {
+    std::cerr << "antsm-canopen-bridge: --node " << first_node
+              << ": the arm controller's boards are 0x11-0x13; expected another node-ID\n";
+    return 2;
+  }
+  Bridge bridge(arm, boards, first_node);
   while (bridge.pass()) {
   }
   return 0;

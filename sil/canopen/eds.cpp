@@ -287,8 +287,11 @@ EdsDevice joint_board_device() {
       "0x6040. TPDO1 (feedback): 0x6064, 0x2110 (INT16 velocity in mrad/s; 0x606C is",
       "readable by SDO but does not fit the frame with 0x6041), 0x6041.",
       "Only these layouts are accepted at 0x1600:0 / 0x1A00:0 (else abort 0x06040043);",
-      "moving 0x6071 to another slot of 0x1600 sets 0x2124, and 0x2124 rewrites 0x1600.",
-      "0x1400:5 (event timer, ms) and 0x2120 (SYNC periods) are one command watchdog.",
+      "moving 0x6071 to another slot of 0x1600 sets 0x2124, and 0x2124 rewrites 0x1600",
+      "(both only while RPDO1 is disabled). A valid TPDO1 COB-ID must have bit 30 set.",
+      "0x1400:5 (event timer, ms) and 0x2120 (SYNC periods) are one command watchdog; a new",
+      "0x1006 keeps the event timer. No SYNC for as long while enabled faults too (0x8100).",
+      "Reset communication restores 0x1000-0x1FFF, reset node every object.",
       "0x1003:0 accepts only 0; 0x1029:1 defaults to 1 so the drive's own fault",
       "reaction 0x2121 acts after an RPDO timeout (CiA 301's default 0 would stop it).",
   };

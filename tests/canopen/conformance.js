@@ -154,11 +154,14 @@ async function sdoCode(promise) {
 }
 
 // The board's rules between objects (firmware/node/joint_board_access.hpp) that this
-// suite expects: a PDO's mapping is not written while the PDO is valid (0x06010000); the
+// suite expects: a PDO's mapping (and the command slot 0x2124) is not written while the PDO
+// is valid (0x06010000); the
 // error history's entries beyond 0x1003:0 have no data (0x08000024), and 0x1003:0 takes
 // only 0 (any other value 0x06090030).
 function writeRule(e) {
-    return e.index === 0x1600 || e.index === 0x1A00 ? 0x06010000 : 0;
+    // 0x2124 (the command slot) rewrites the RPDO mapping: the same rule.
+    return e.index === 0x1600 || e.index === 0x1A00 || (kind === 'joint-board' && e.index === 0x2124)
+        ? 0x06010000 : 0;
 }
 function readRule(e, errors) {
     return e.index === 0x1003 && e.subIndex > errors ? 0x08000024 : 0;
@@ -296,8 +299,9 @@ async function cia402(device, bridge) {
     // A 10 ms cycle (0x1006) with a 100 ms command watchdog (the event timer 0x1400:5, which
     // sets 0x2120): a script's timers are not a 1 kHz real-time loop.
     const cycleMs = 10;
-    for (const [index, subIndex, data, dataType] of [[0x1006, 0, cycleMs * 1000, DataType.UNSIGNED32],
-        [0x1400, 5, 100, DataType.UNSIGNED16]]) {
+    // The deadline first: a cycle the present one (4 ms) cannot hold would be refused.
+    for (const [index, subIndex, data, dataType] of [[0x1400, 5, 100, DataType.UNSIGNED16],
+        [0x1006, 0, cycleMs * 1000, DataType.UNSIGNED32]]) {
         const c = await sdoCode(device.sdo.download({ serverId: node, index, subIndex, data, dataType }));
         check(c === 0, `write ${hex(index, 4)}:${subIndex} = ${data}: abort ${hex(c)}`);
     }

@@ -206,7 +206,10 @@ TEST_F(JointBoardParametersTest, VelocityFilterActsAtTheNextSample) {
 }
 
 TEST_F(JointBoardParametersTest, CommandSlotPicksTheTorqueAndTagsTheEmcy) {
+  // 0x2124 rewrites the RPDO mapping: only while the RPDO is disabled (CiA 301's rule).
+  write(od::kRpdo1Communication, 1, 0x80000201, 4);
   write(od::kCommandSlot, 0, 1, 1);  // 0x2124: the second torque of the command PDO
+  write(od::kRpdo1Communication, 1, 0x201, 4);
   enable();
   protocol::TorqueCommand c;
   c.torque_permille = {100, 400, 0};
@@ -264,9 +267,11 @@ TEST_F(JointBoardParametersTest, CyclePeriodScalesTheVelocityAndTheTimeWatchdog)
   joint.counts = 15;
   // No fast loop: the difference over one cycle period, 15 counts in 2 ms = 3.14 rad/s.
   EXPECT_EQ(feedback_velocity(period(500, cw::kEnableOperationCmd)), 3142);
-  board.on_tick(now + 8 * kMs);  // (0x2120 + 1) x 2 ms
+  // The new cycle keeps the event timer's 4 ms: 0x2120 becomes 1, (1 + 1) x 2 ms.
+  EXPECT_EQ(board.dictionary().get(entry::kWatchdogPeriods), 1);
+  board.on_tick(now + 4 * kMs);
   EXPECT_EQ(board.power_state(), protocol::PowerState::kOperationEnabled);
-  board.on_tick(now + 8 * kMs + 1);
+  board.on_tick(now + 4 * kMs + 1);
   EXPECT_EQ(board.power_state(), protocol::PowerState::kFault);
 }
 

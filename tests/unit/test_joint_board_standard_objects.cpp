@@ -140,6 +140,25 @@ TEST_F(StandardObjectsTest, IdentityTextsAndDriveModes) {
   EXPECT_EQ(read(od::kTpdo1Mapping, 2), od::mapping(od::kVelocity16, 0, 16));
 }
 
+TEST_F(StandardObjectsTest, AnUnfinishedTransferTimesOutButNotWhenStopped) {
+  const auto sdo_frames = [&] {
+    int n = 0;
+    for (const auto& f : bus.take()) {
+      n += f.id == protocol::kCobSdoTx + kNode ? 1 : 0;
+    }
+    return n;
+  };
+  // Operational: the server aborts the transfer the client left (0x05040000).
+  ASSERT_EQ(request(protocol::SdoServer::upload_request(kNode, od::kDeviceName, 0)).data[0], 0x41);
+  board.on_tick(now + protocol::SdoServer::kTimeoutNs + kMs);
+  EXPECT_EQ(sdo_frames(), 1);
+  // Stopped: no SDO at all, so the transfer is dropped without an abort.
+  ASSERT_EQ(request(protocol::SdoServer::upload_request(kNode, od::kDeviceName, 0)).data[0], 0x41);
+  nmt(protocol::NmtCommand::kStop);
+  board.on_tick(now + protocol::SdoServer::kTimeoutNs + kMs);
+  EXPECT_EQ(sdo_frames(), 0);
+}
+
 TEST_F(StandardObjectsTest, VelocityActualIsInIncrementsPerSecond) {
   joint.counts = 0;
   sync();
@@ -196,6 +215,57 @@ TEST_F(StandardObjectsTest, ControlwordBySdoWalksTheCiA402StateMachine) {
   EXPECT_EQ(joint.torque, 0.0F);
 }
 
+TEST_F(StandardObjectsTest, EventDrivenCommandsWithoutSyncFaultTheDrive) {
+  ASSERT_EQ(write(od::kRpdo1Communication, 2, od::kTransmissionEventDriven, 1), 0U);
+  enable();
+  period(500, cw::kEnableOperationCmd);
+  ASSERT_NE(joint.torque, 0.0F);
+  // SYNC stops, commands go on: within (0x2120 + 1) periods the drive faults (EMCY 0x8100)
+  // and stays without torque however many commands follow.
+  std::vector<std::uint16_t> codes;
+  for (int k = 0; k < 50; ++k) {
+    now += kMs;
+    protocol::TorqueCommand c;
+    c.torque_permille = {500, 0, 0};
+    c.controlword = cw::kEnableOperationCmd;
+    board.on_frame(protocol::command_frame(0x201, c), now);
+    board.on_tick(now);
+    for (const auto code : emcy_codes(bus.take())) {
+      codes.push_back(code);
+    }
+    if (k >= 5) {
+      EXPECT_EQ(joint.torque, 0.0F) << "ms " << k;
+    }
+  }
+  EXPECT_EQ(board.power_state(), protocol::PowerState::kFault);
+  EXPECT_EQ(codes, std::vector<std::uint16_t>{protocol::emcy_code::kSyncLost});
+}
+
+TEST_F(StandardObjectsTest, APositionLimitExcursionIsAnErrorUntilItEnds) {
+  enable();
+  joint.counts = 7000;  // past 0x607D:2 = 6000
+  EXPECT_EQ(emcy_codes(period(0, cw::kEnableOperationCmd)),
+            std::vector<std::uint16_t>{protocol::emcy_code::kPositionLimit});
+  EXPECT_EQ(read(od::kErrorRegister, 0), protocol::error_register::kGeneric);
+  joint.counts = 5000;  // back inside: EMCY 0x0000 and the error register clears
+  EXPECT_EQ(emcy_codes(period(0, cw::kEnableOperationCmd)),
+            std::vector<std::uint16_t>{protocol::emcy_code::kErrorReset});
+  EXPECT_EQ(read(od::kErrorRegister, 0), 0U);
+  EXPECT_EQ(board.power_state(), protocol::PowerState::kOperationEnabled);
+}
+
+TEST_F(StandardObjectsTest, NmtResetsRestorePowerOnValues) {
+  ASSERT_EQ(write(od::kErrorBehaviour, 1, od::kErrorToStopped, 1), 0U);  // communication
+  ASSERT_EQ(write(od::kBrakeDamping, 0, 77, 2), 0U);                     // manufacturer
+  nmt(protocol::NmtCommand::kResetCommunication);
+  nmt(protocol::NmtCommand::kEnterPreOperational);
+  EXPECT_EQ(read(od::kErrorBehaviour, 1), od::kErrorNoStateChange);
+  EXPECT_EQ(read(od::kBrakeDamping, 0), 77U) << "reset communication keeps the application's";
+  nmt(protocol::NmtCommand::kResetNode);
+  nmt(protocol::NmtCommand::kEnterPreOperational);
+  EXPECT_EQ(read(od::kBrakeDamping, 0), 20U);
+}
+
 TEST_F(StandardObjectsTest, CommunicationErrorBehaviourLeavesOperational) {
   EXPECT_EQ(read(od::kErrorBehaviour, 1), od::kErrorNoStateChange);
   EXPECT_EQ(write(od::kErrorBehaviour, 1, 3, 1), protocol::sdo_abort::kValueTooHigh);
@@ -223,7 +293,8 @@ TEST_F(StandardObjectsTest, PdoCobIdsMoveOnlyWhileDisabled) {
   EXPECT_EQ(write(od::kTpdo1Communication, 1, 0x80000000U | 0x701U, 4), 0U);  // may be parked
   EXPECT_EQ(write(od::kTpdo1Communication, 1, 0x701, 4), kValueRange);        // restricted
   EXPECT_EQ(write(od::kTpdo1Communication, 1, 0x20000190, 4), kValueRange);   // 29-bit
-  ASSERT_EQ(write(od::kTpdo1Communication, 1, 0x190, 4), 0U);
+  EXPECT_EQ(write(od::kTpdo1Communication, 1, 0x190, 4), kValueRange);        // RTR allowed
+  ASSERT_EQ(write(od::kTpdo1Communication, 1, 0x40000190, 4), 0U);
   const auto out = sync();
   ASSERT_EQ(out.size(), 1U);
   EXPECT_EQ(out[0].id, 0x190U);
@@ -260,12 +331,13 @@ TEST_F(StandardObjectsTest, RpdoMappingFollowsTheCiA301Sequence) {
   EXPECT_EQ(write(od::kRpdo1Mapping, 0, 4, 1), kIncompatible);
   ASSERT_EQ(write(od::kRpdo1Mapping, 3, dummy, 4), 0U);
   ASSERT_EQ(write(od::kRpdo1Mapping, 0, 4, 1), 0U);
-  // While unmapped or invalid, commands are not taken; valid again, they are.
-  ASSERT_EQ(write(od::kRpdo1Communication, 1, 0x201, 4), 0U);
-  // 0x2124 and the mapping state the same thing: writing one sets the other.
+  // 0x2124 and the mapping state the same thing: writing one sets the other (and 0x2124,
+  // as a mapping, only while the RPDO is disabled).
   ASSERT_EQ(write(od::kCommandSlot, 0, 0, 1), 0U);
   EXPECT_EQ(read(od::kRpdo1Mapping, 1), target);
   EXPECT_EQ(read(od::kRpdo1Mapping, 2), dummy);
+  ASSERT_EQ(write(od::kRpdo1Communication, 1, 0x201, 4), 0U);
+  EXPECT_EQ(write(od::kCommandSlot, 0, 1, 1), kUnsupportedAccess);
   enable();
   period(500, cw::kEnableOperationCmd);
   EXPECT_FLOAT_EQ(joint.torque, 0.15F);
@@ -279,7 +351,7 @@ TEST_F(StandardObjectsTest, TpdoMappingIsTheFeedbackLayoutOnly) {
   EXPECT_EQ(write(od::kTpdo1Mapping, 0, 3, 1), kIncompatible);
   ASSERT_EQ(write(od::kTpdo1Mapping, 1, od::mapping(od::kPositionActual, 0, 32), 4), 0U);
   ASSERT_EQ(write(od::kTpdo1Mapping, 0, 3, 1), 0U);
-  ASSERT_EQ(write(od::kTpdo1Communication, 1, 0x180U + kNode, 4), 0U);
+  ASSERT_EQ(write(od::kTpdo1Communication, 1, 0x40000180U + kNode, 4), 0U);
   EXPECT_EQ(sync().size(), 1U);
 }
 
@@ -290,8 +362,12 @@ TEST_F(StandardObjectsTest, EventTimerAndWatchdogPeriodsAreOneLimit) {
   ASSERT_EQ(write(od::kWatchdogPeriods, 0, 4, 1), 0U);
   EXPECT_EQ(read(od::kRpdo1Communication, 5), 5U);
   EXPECT_EQ(write(od::kRpdo1Communication, 5, 1, 2), kValueTooLow);  // under two periods
-  ASSERT_EQ(write(od::kCyclePeriod, 0, 1500, 4), 0U);  // 1.5 ms: (4 + 1) x 1.5 = 7.5 -> 8
-  EXPECT_EQ(read(od::kRpdo1Communication, 5), 8U);
+  // A new cycle keeps the master's deadline: 5 ms at 1.5 ms is 2 periods + 1 (4.5 ms).
+  ASSERT_EQ(write(od::kCyclePeriod, 0, 1500, 4), 0U);
+  EXPECT_EQ(read(od::kRpdo1Communication, 5), 5U);
+  EXPECT_EQ(read(od::kWatchdogPeriods, 0), 2U);
+  // A cycle the deadline cannot hold (5 ms is under two 3 ms periods) is refused.
+  EXPECT_EQ(write(od::kCyclePeriod, 0, 3000, 4), protocol::sdo_abort::kIncompatible);
 }
 
 TEST_F(StandardObjectsTest, SyncAndEmcyCobIds) {
