@@ -85,9 +85,9 @@ local function feedback(tvb, pinfo, tree, node)
   local s = tree:add_le(f.statusword, tvb(6, 2))
   s:append_text(" (" .. state .. ")")
   s:add(f.state, tvb(6, 2), state)
-  for _, bit in ipairs({ f.sw_ready, f.sw_on, f.sw_enabled, f.sw_fault, f.sw_voltage, f.sw_quick,
+  for _, flag in ipairs({ f.sw_ready, f.sw_on, f.sw_enabled, f.sw_fault, f.sw_voltage, f.sw_quick,
                          f.sw_disabled, f.sw_remote, f.sw_limit }) do
-    s:add_le(bit, tvb(6, 2))
+    s:add_le(flag, tvb(6, 2))
   end
   pinfo.cols.info = string.format("Feedback node 0x%02X: %d inc, %d mrad/s, %s", node, pos, vel, state)
 end
@@ -103,8 +103,8 @@ local function command(tvb, pinfo, tree, node)
   local c = tree:add_le(f.controlword, tvb(6, 2))
   c:append_text(" (" .. name .. ")")
   c:add(f.command, tvb(6, 2), name)
-  for _, bit in ipairs({ f.cw_on, f.cw_voltage, f.cw_quick, f.cw_enable, f.cw_reset, f.cw_halt }) do
-    c:add_le(bit, tvb(6, 2))
+  for _, flag in ipairs({ f.cw_on, f.cw_voltage, f.cw_quick, f.cw_enable, f.cw_reset, f.cw_halt }) do
+    c:add_le(flag, tvb(6, 2))
   end
   pinfo.cols.info = string.format("Command of node 0x%02X: %d, %d, %d per mille, %s", node,
                                   tvb(0, 2):le_int(), tvb(2, 2):le_int(), tvb(4, 2):le_int(), name)
