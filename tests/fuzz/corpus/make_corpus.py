@@ -71,6 +71,13 @@ def sdo_server():
           + req(1, 0x40, 0x2200, 0) + req(1, 0x20, 0x1017, 0) + req(1, 0x60, 0x1017, 0)
           + req(1, 0xA0, 0x1017, 0) + req(1, 0xC0, 0x1017, 0) + req(1, 0x80, 0x1017, 0, 0x05040000)
           + b"\x01" + frame(0x600 + BOARD, b"\x40\x00\x10\x00") + b"\x01" + sdo(BOARD + 1, 0x40, 0x1000, 0))
+    # Segmented transfers: the device name up in three segments (toggle 0, 1, 0), a wrong
+    # toggle, a stray segment; a 2-byte download in one segment, and one with a byte too many.
+    write("fuzz_sdo_server", "segmented", bytes([BOARD - 1])
+          + req(1, 0x40, 0x1008, 0) + req(1, 0x60, 0, 0) + req(1, 0x70, 0, 0) + req(1, 0x60, 0, 0)
+          + req(1, 0x40, 0x1008, 0) + req(1, 0x70, 0, 0) + req(1, 0x60, 0, 0)
+          + req(1, 0x21, 0x1017, 0, 2) + req(1, 0x0B, 0x00FA, 0)
+          + req(1, 0x21, 0x1017, 0, 2) + req(1, 0x09, 0x00FA, 0x01))
 
 
 def agent_packets():
