@@ -122,7 +122,7 @@ class ArmController {
 
   void on_frame(const hal::Frame& f, TimeNs now) {
     if (!f.extended && !f.remote && f.id == protocol::kCobSdoRx + config_.node_id) {
-      if (const auto r = sdo_.handle(f, od_, ArmControllerAccess{&od_}, now)) {
+      if (const auto r = sdo_.handle(f, od_, ArmControllerAccess{&od_, &slots_}, now)) {
         send(*r);
       }
       return;
@@ -290,7 +290,7 @@ class ArmController {
     const ArmEmcy e = arm_controller_emcy(f);
     od_.publish(slots_.fault, static_cast<std::uint8_t>(f));
     od_.publish(slots_.error_register, e.error_register);
-    record_arm_error(od_, slots_, e.code);
+    protocol::push_error(od_, slots_.error_count, slots_.error_history, std::uint32_t{e.code});
     send_emcy(e.code, e.error_register,
               {static_cast<std::uint8_t>(f), joint, static_cast<std::uint8_t>(joint_code & 0xFFU),
                static_cast<std::uint8_t>(joint_code >> 8U), 0});

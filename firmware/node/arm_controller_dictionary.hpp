@@ -10,6 +10,7 @@
 
 #include "firmware/node/firmware_version.hpp"
 #include "firmware/protocol/cob_id.hpp"
+#include "firmware/protocol/error_history.hpp"
 #include "firmware/protocol/object_dictionary.hpp"
 
 #include <array>
@@ -213,35 +214,20 @@ inline ArmControllerSlots find_arm_controller_slots(const ArmControllerDictionar
   return s;
 }
 
-// 0x1003, newest at sub 1, as the joint board keeps it.
-inline void record_arm_error(ArmControllerDictionary& d, const ArmControllerSlots& s,
-                             std::uint16_t code) {
-  for (std::size_t k = kArmErrorHistoryLength - 1; k > 0; --k) {
-    d.publish(s.error_history[k], d.get(s.error_history[k - 1]));
-  }
-  d.publish(s.error_history[0], std::uint32_t{code});
-  const std::uint8_t n = d.get(s.error_count);
-  d.publish(s.error_count, static_cast<std::uint8_t>(n < kArmErrorHistoryLength ? n + 1 : n));
-}
-
-// A client's say: 0x1003:00 takes only 0, which clears the history; entries beyond the
-// number of errors have no data (0x08000024). Everything else is read-only or const.
+// A client's say: the error history's rules (error_history.hpp); everything else is
+// read-only or const.
 struct ArmControllerAccess {
   ArmControllerDictionary* od;
+  const ArmControllerSlots* slots;
   protocol::OdResult may_read(const protocol::OdEntry& e) const {
-    return e.index == acod::kPreDefinedErrors && e.sub > od->get(acentry::kErrorCount)
-               ? protocol::OdResult::kNoData
-               : protocol::OdResult::kOk;
+    return protocol::error_history_may_read(e, od->get(slots->error_count));
   }
   static protocol::OdResult may_write(const protocol::OdEntry& e, std::int64_t v) {
-    return e.index == acod::kPreDefinedErrors && v != 0 ? protocol::OdResult::kInvalidValue
-                                                        : protocol::OdResult::kOk;
+    return protocol::error_history_may_write(e, v);
   }
   void written(const protocol::OdEntry& e) const {
     if (e.index == acod::kPreDefinedErrors) {
-      for (std::uint8_t k = 1; k <= kArmErrorHistoryLength; ++k) {
-        od->set(acod::kPreDefinedErrors, k, 0);
-      }
+      protocol::clear_errors(*od, slots->error_history);
     }
   }
 };

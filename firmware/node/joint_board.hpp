@@ -157,7 +157,7 @@ class JointBoard {
   // What a client's write changes elsewhere (joint_board_access.hpp; 0x1003:00 = 0 clears).
   void after_write(const protocol::OdEntry& e) {
     if (e.index == od::kPreDefinedErrors) {
-      clear_error_history(od_, pdo_);
+      protocol::clear_errors(od_, pdo_.error_history);
     } else if (e.index == od::kControlword) {
       on_controlword(static_cast<std::uint16_t>(e.value));
       publish_statusword();

@@ -26,6 +26,7 @@
 #pragma once
 
 #include "firmware/node/joint_board_dictionary.hpp"
+#include "firmware/protocol/error_history.hpp"
 #include "firmware/protocol/od_result.hpp"
 
 #include <array>
@@ -190,7 +191,7 @@ inline OdResult joint_board_may_write(const JointBoardDictionary& d, const proto
   const auto raw = static_cast<std::uint32_t>(v);
   switch (e.index) {
     case od::kPreDefinedErrors:
-      return v == 0 ? OdResult::kOk : OdResult::kInvalidValue;
+      return protocol::error_history_may_write(e, v);
     case od::kCobIdSync:
       return check_cob_id(CobRole::kSync, static_cast<std::uint32_t>(e.value), raw);
     case od::kCobIdEmcy:
@@ -261,10 +262,7 @@ constexpr bool joint_board_set_up_valid(const JointBoardDefaults& d) {
 }
 
 inline OdResult joint_board_may_read(const JointBoardDictionary& d, const protocol::OdEntry& e) {
-  if (e.index == od::kPreDefinedErrors && e.sub > d.get(entry::kErrorCount)) {
-    return OdResult::kNoData;
-  }
-  return OdResult::kOk;
+  return protocol::error_history_may_read(e, d.get(entry::kErrorCount));
 }
 
 }  // namespace antsm::node

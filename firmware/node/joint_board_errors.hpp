@@ -7,29 +7,17 @@
 #include "firmware/node/joint_board_parameters.hpp"
 #include "firmware/node/joint_board_process_data.hpp"
 #include "firmware/protocol/emcy.hpp"
+#include "firmware/protocol/error_history.hpp"
 
-#include <cstddef>
 #include <cstdint>
 
 namespace antsm::node {
 
 inline void record_error(JointBoardDictionary& od, const JointBoardProcessData& pdo,
                          std::uint16_t code, std::uint8_t slot) {
-  for (std::size_t k = kErrorHistoryLength - 1; k > 0; --k) {
-    od.publish(pdo.error_history[k], od.get(pdo.error_history[k - 1]));
-  }
-  od.publish(pdo.error_history[0],
-             static_cast<std::uint32_t>(code) | (static_cast<std::uint32_t>(slot) << 16U));
-  const std::uint8_t n = od.get(pdo.error_count);
-  od.publish(pdo.error_count,
-             static_cast<std::uint8_t>(n < kErrorHistoryLength ? n + 1 : kErrorHistoryLength));
-}
-
-// 0x1003:00 was written 0: the entries go too.
-inline void clear_error_history(JointBoardDictionary& od, const JointBoardProcessData& pdo) {
-  for (const auto& h : pdo.error_history) {
-    od.publish(h, 0U);
-  }
+  protocol::push_error(
+      od, pdo.error_count, pdo.error_history,
+      static_cast<std::uint32_t>(code) | (static_cast<std::uint32_t>(slot) << 16U));
 }
 
 inline protocol::CanFrame emcy_frame(const JointBoardParameters& p, std::uint8_t node,
