@@ -5,11 +5,16 @@
 //   3. runs the control law on the joint state with the latest neighbour states
 //      (control_step, called by the composition once all feedback is in or at its deadline)
 //      and sends the shared command RPDO with the torques in per mille of each rated torque.
-// It also starts the joint boards (NMT start once each has booted) and walks their CiA 402
-// power state machines up to operation enabled from the statuswords they report, consumes
-// their heartbeats, and watches for stale or missing feedback. On any joint fault (EMCY,
-// fault state in the statusword, lost heartbeat, an unexpected boot-up) or stale feedback
-// it commands zero torque and reports why (ArmFault); a fault is latched until reset().
+// It also boots the joint boards as a CiA 302 NMT master (arm_boot.hpp: identity and rating
+// checks, the PDO configuration when its table says so, then NMT start) and walks their
+// CiA 402 power state machines up to operation enabled from the statuswords they report,
+// consumes their heartbeats, and watches for stale or missing feedback. On any joint fault
+// (EMCY, fault state in the statusword, lost heartbeat, an unexpected boot-up, a failed
+// boot) or stale feedback it commands zero torque and reports why (ArmFault); a fault is
+// latched until reset().
+// SYNC and the command PDO begin once every board has been started (before, no board could
+// use them, and the bus is left to the boot's SDO transfers); from then on they never stop,
+// so a quick stop reaches the healthy boards whatever happens to one of them.
 // A period whose control step starts after the next SYNC is due counts as a loop overrun.
 // The law is an arm role (arm_role.hpp): any of the thesis's roles in firmware/node/roles/.
 // It is a CANopen device itself: its dictionary (arm_controller_dictionary.hpp) answers SDO
@@ -18,7 +23,10 @@
 #pragma once
 
 #include "firmware/math/types.hpp"
+#include "firmware/node/arm_boot.hpp"
+#include "firmware/node/arm_controller_config.hpp"
 #include "firmware/node/arm_controller_dictionary.hpp"
+#include "firmware/node/arm_enable.hpp"
 #include "firmware/node/arm_fault.hpp"
 #include "firmware/node/arm_role.hpp"
 #include "firmware/protocol/cia402_power.hpp"
@@ -39,27 +47,6 @@
 
 namespace antsm::node {
 
-template <int N>
-struct ArmControllerConfig {
-  std::uint8_t node_id = 1;
-  std::array<std::uint8_t, static_cast<std::size_t>(N)> joint_nodes{};
-  TimeNs period = 1'000'000;         // SYNC period
-  std::uint16_t heartbeat_ms = 100;  // own producer
-  std::uint16_t joint_heartbeat_timeout_ms = 250;
-  std::array<double, static_cast<std::size_t>(N)> rated_torque_nm{};  // 0x6076 of each board
-  std::array<double, static_cast<std::size_t>(N)> counts_per_rev{};   // 0x608F of each board
-  std::uint16_t max_torque_permille = 1000;                           // 0x6072 of the boards
-};
-
-struct ArmControllerCounters {
-  std::uint32_t syncs = 0;
-  std::uint32_t control_steps = 0;
-  std::uint32_t overruns = 0;
-  std::uint32_t stale_steps = 0;
-  std::uint32_t rejected_frames = 0;  // feedback with a wrong DLC
-  std::uint32_t tx_failures = 0;
-};
-
 template <hal::CanBus Bus, int N>
 class ArmController {
  public:
@@ -71,8 +58,9 @@ class ArmController {
         config_(c),
         nmt_(c.node_id),
         sdo_(c.node_id),
-        od_(sealed_arm_controller_dictionary(table_of(c), c.node_id)),
-        slots_(find_arm_controller_slots(od_)) {
+        od_(sealed_arm_controller_dictionary(arm_controller_table_of(c), c.node_id)),
+        slots_(find_arm_controller_slots(od_)),
+        boot_(boot_plans(c), static_cast<TimeNs>(c.sdo_timeout_ms) * 1'000'000) {
     for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
       consumer_.configure(
           k, (static_cast<std::uint32_t>(c.joint_nodes[k]) << 16U) | c.joint_heartbeat_timeout_ms);
@@ -90,6 +78,12 @@ class ArmController {
     for (auto& j : joints_) {
       j = Joint{};
     }
+    boot_.restart();
+    boot_error_ = {};
+    running_ = false;
+    if (!od_.ok()) {  // a joint node-ID twice: no board is started
+      latch(ArmFault::kBoardBoot);
+    }
   }
 
   // SYNC when due, heartbeat production and consumption.
@@ -101,6 +95,10 @@ class ArmController {
       send(*a);
     }
     consumer_.check(now);
+    if (od_.ok()) {
+      boot_.tick(now, sender());
+      take_boot_error();
+    }
     for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
       if (consumer_.status(config_.joint_nodes[k]) == protocol::PeerStatus::kLost) {
         latch(ArmFault::kHeartbeatLost);  // persists: re-latched after a reset while lost
@@ -112,10 +110,13 @@ class ArmController {
       if (next_sync_ <= now) {  // fell behind by more than one period
         next_sync_ = now + config_.period;
       }
-      hal::Frame sync;
-      sync.id = protocol::kCobSync;
-      send(sync);
-      ++counters_.syncs;
+      running_ = running_ || boot_.all_started();
+      if (running_) {
+        hal::Frame sync;
+        sync.id = protocol::kCobSync;
+        send(sync);
+        ++counters_.syncs;
+      }
       ++period_;
     }
   }
@@ -133,22 +134,23 @@ class ArmController {
       return;
     }
     Joint& j = joints_[static_cast<std::size_t>(k)];
+    // A board's process data and EMCY count once this controller has started it: before,
+    // the boot resets and identifies it, and no torque is commanded.
+    const bool started = boot_.started(static_cast<std::size_t>(k));
     switch (c.kind) {
       case protocol::CobKind::kHeartbeat:
-        if (const auto h = protocol::decode_heartbeat(f)) {
-          if (consumer_.on_heartbeat(*h, now).rebooted && j.started) {
-            latch(ArmFault::kJointRebooted);
-          }
-          j.nmt = h->state;
-          const bool booted = h->state == protocol::NmtState::kInitialising ||
-                              h->state == protocol::NmtState::kPreOperational;
-          if (booted && !j.started) {  // boot-up or a pre-operational heartbeat: start it
-            // If every mailbox is busy the start is retried at the board's next heartbeat.
-            j.started = send(protocol::nmt_command_frame(protocol::NmtCommand::kStart, c.node));
-          }
+        on_heartbeat(static_cast<std::size_t>(k), f, now);
+        return;
+      case protocol::CobKind::kSdoTx:
+        if (od_.ok()) {
+          boot_.on_sdo(static_cast<std::size_t>(k), f, now, sender());
+          take_boot_error();
         }
         return;
       case protocol::CobKind::kTpdo1:
+        if (!started) {
+          return;
+        }
         if (const auto fb = protocol::decode_feedback(f, c.node)) {
           j.feedback = *fb;
           j.fresh_period = period_;
@@ -164,7 +166,7 @@ class ArmController {
         return;
       case protocol::CobKind::kEmcy:
         if (const auto e = protocol::decode_emcy(f);
-            e && e->code != protocol::emcy_code::kErrorReset) {
+            started && e && e->code != protocol::emcy_code::kErrorReset) {
           last_emcy_ = *e;
           latch(ArmFault::kJointEmergency, e->node, e->code);
         }
@@ -223,7 +225,9 @@ class ArmController {
         latch(ArmFault::kNonFiniteCommand);
       }
     }
-    send_command(tau);
+    if (running_) {
+      send_command(tau);
+    }
     return tau;
   }
 
@@ -233,6 +237,7 @@ class ArmController {
     if (fault_ != ArmFault::kNone) {
       send_emcy(protocol::emcy_code::kErrorReset, 0, {});
     }
+    boot_.retry();
     fault_ = ArmFault::kNone;
     od_.publish(slots_.fault, std::uint8_t{0});
     od_.publish(slots_.error_register, std::uint8_t{0});
@@ -249,15 +254,56 @@ class ArmController {
   }
   std::uint32_t command_cob_id() const { return protocol::kCobRpdo1 + config_.node_id; }
   const ArmControllerDictionary& dictionary() const { return od_; }
+  // The first boot error of a board since power-on (node 0: none).
+  const BootError& boot_error() const { return boot_error_; }
+  BoardBootState board_state(std::size_t k) const { return boot_.state(k); }
 
  private:
   struct Joint {
     protocol::JointFeedback feedback{};
-    protocol::NmtState nmt = protocol::NmtState::kInitialising;
     std::uint32_t fresh_period = 0;
     bool has_feedback = false;
-    bool started = false;
   };
+
+  void on_heartbeat(std::size_t k, const hal::Frame& f, TimeNs now) {
+    const auto h = protocol::decode_heartbeat(f);
+    if (!h) {
+      return;
+    }
+    if (consumer_.on_heartbeat(*h, now).rebooted && boot_.started(k)) {
+      latch(ArmFault::kJointRebooted);
+    }
+    if (h->state == protocol::NmtState::kInitialising) {
+      joints_[k] = Joint{};  // what it reported before its boot-up is void
+    }
+    if (od_.ok()) {
+      boot_.on_state(k, h->state, now, sender());
+      take_boot_error();
+    }
+  }
+
+  auto sender() {
+    return [this](const hal::Frame& f) { return send(f); };
+  }
+
+  // A board's boot failed: kept in 0x2006 (the first since power-on) and latched.
+  void take_boot_error() {
+    const auto e = boot_.take_error();
+    if (!e) {
+      return;
+    }
+    if (boot_error_.node == 0) {
+      boot_error_ = *e;
+      od_.publish(slots_.boot_node, e->node);
+      od_.publish(slots_.boot_code, static_cast<std::uint8_t>(e->code));
+      od_.publish(slots_.boot_object,
+                  (std::uint32_t{e->index} << 16U) | (std::uint32_t{e->sub} << 8U));
+      od_.publish(slots_.boot_expected, e->expected);
+      od_.publish(slots_.boot_read, e->read);
+      od_.publish(slots_.boot_abort, e->abort_code);
+    }
+    latch(ArmFault::kBoardBoot, e->node, static_cast<std::uint16_t>(e->code));
+  }
 
   int joint_of(std::uint8_t node) const {
     for (int k = 0; k < N; ++k) {
@@ -266,18 +312,6 @@ class ArmController {
       }
     }
     return -1;
-  }
-
-  static ArmControllerTable table_of(const ArmControllerConfig<N>& c) {
-    ArmControllerTable t;
-    t.period_us = static_cast<std::uint32_t>(c.period / 1000);
-    t.heartbeat_ms = c.heartbeat_ms;
-    t.joint_heartbeat_timeout_ms = c.joint_heartbeat_timeout_ms;
-    t.joints = static_cast<std::uint8_t>(N);
-    for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
-      t.joint_nodes[k] = c.joint_nodes[k];
-    }
-    return t;
   }
 
   // The first fault is latched, published in 0x2000 and reported by EMCY (the joint's
@@ -309,36 +343,13 @@ class ArmController {
     od_.publish(slots_.stale_steps, counters_.stale_steps);
   }
 
-  // The controlword that walks every board towards operation enabled (CiA 402 Table 4),
-  // from the state the least advanced board reports; fault reset while a board is in fault
-  // and the arm fault has been cleared; quick stop while the arm is faulted.
   std::uint16_t controlword() const {
-    using protocol::PowerState;
-    if (fault_ != ArmFault::kNone) {
-      return protocol::controlword::kQuickStopCmd;
+    std::array<protocol::PowerState, static_cast<std::size_t>(N)> states{};
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      states[k] = joints_[k].has_feedback ? protocol::decode_state(joints_[k].feedback.statusword)
+                                          : protocol::PowerState::kNotReadyToSwitchOn;
     }
-    bool any_fault = false;
-    PowerState least = PowerState::kOperationEnabled;
-    for (const Joint& j : joints_) {
-      const PowerState s = j.has_feedback ? protocol::decode_state(j.feedback.statusword)
-                                          : PowerState::kNotReadyToSwitchOn;
-      any_fault = any_fault || s == PowerState::kFault;
-      if (static_cast<int>(s) < static_cast<int>(least)) {
-        least = s;
-      }
-    }
-    if (any_fault) {
-      return toggle_reset_ ? protocol::controlword::kFaultResetCmd : 0;
-    }
-    switch (least) {
-      case PowerState::kSwitchOnDisabled:
-      case PowerState::kNotReadyToSwitchOn:
-        return protocol::controlword::kShutdownCmd;
-      case PowerState::kReadyToSwitchOn:
-        return protocol::controlword::kSwitchOnCmd;
-      default:
-        return protocol::controlword::kEnableOperationCmd;
-    }
+    return arm_controlword(fault_ != ArmFault::kNone, toggle_reset_, states);
   }
 
   void send_command(const Vec<double, N>& tau) {
@@ -369,6 +380,8 @@ class ArmController {
   protocol::SdoServer sdo_;
   ArmControllerDictionary od_;
   ArmControllerSlots slots_;
+  ArmBoot<N> boot_;
+  BootError boot_error_{};
   protocol::HeartbeatProducer producer_{};
   protocol::HeartbeatConsumer<8> consumer_{};
   std::array<Joint, static_cast<std::size_t>(N)> joints_{};
@@ -379,6 +392,7 @@ class ArmController {
   TimeNs period_start_ = 0;
   std::uint32_t period_ = 0;
   bool toggle_reset_ = false;
+  bool running_ = false;  // every board has been started once: SYNC and commands flow
 };
 
 }  // namespace antsm::node

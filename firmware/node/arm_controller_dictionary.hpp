@@ -1,13 +1,16 @@
 // The object dictionary of an arm controller (CiA 301 communication objects and its own
 // diagnostics 0x2000-0x2005), so that a CANopen tool can identify it (0x1000, 0x1008,
 // 0x1018), see how it runs its bus (SYNC producer 0x1005/0x1006, heartbeat producer 0x1017
-// and consumer 0x1016 of its joint boards) and read why it stopped (0x1001, 0x1003,
-// 0x2000). arm_controller_objects() is its one table, from which the dictionary, the EDS
-// (`antsm eds arm-controller`) and the README table are made. Nothing here changes how the
-// controller runs its bus: its configuration (ArmControllerConfig) is set at composition,
-// so these objects are read-only except the error history's reset 0x1003:00.
+// and consumer 0x1016 of its joint boards), what it expects of each board before starting
+// it (CiA 302 0x1F84-0x1F88, sub-index = the board's node-ID, 0 = not compared) and read
+// why it stopped (0x1001, 0x1003, 0x2000, a board's boot error 0x2006).
+// arm_controller_objects() is its one table, from which the dictionary, the EDS (`antsm eds
+// arm-controller`) and the README table are made. Nothing here changes how the controller
+// runs its bus: its configuration (ArmControllerConfig) is set at composition, so these
+// objects are read-only except the error history's reset 0x1003:00.
 #pragma once
 
+#include "firmware/node/arm_boot.hpp"
 #include "firmware/node/firmware_version.hpp"
 #include "firmware/protocol/cob_id.hpp"
 #include "firmware/protocol/error_history.hpp"
@@ -19,7 +22,7 @@
 
 namespace antsm::node {
 
-inline constexpr std::size_t kArmControllerObjects = 40;
+inline constexpr std::size_t kArmControllerObjects = 64;
 using ArmControllerDictionary = protocol::ObjectDictionary<kArmControllerObjects>;
 inline constexpr std::uint8_t kArmErrorHistoryLength = 4;
 inline constexpr std::size_t kArmMaxJoints = 3;  // one shared command PDO
@@ -43,6 +46,11 @@ inline constexpr std::uint16_t kOverruns = 0x2002;      // steps begun after the
 inline constexpr std::uint16_t kStaleSteps = 0x2003;    // steps without every joint's feedback
 inline constexpr std::uint16_t kJointCount = 0x2004;    // joint boards on the bus
 inline constexpr std::uint16_t kCommandCobId = 0x2005;  // the shared command PDO's COB-ID
+inline constexpr std::uint16_t kBootError = 0x2006;     // the first board boot error
+inline constexpr std::uint16_t kConfigureBoards = 0x2007;  // 1: PDO configuration at boot
+// CiA 302 expected identities, sub-index = node-ID: 0x1F84 device type, 0x1F85 vendor,
+// 0x1F86 product code, 0x1F87 revision, 0x1F88 serial number.
+inline constexpr std::uint16_t kDeviceTypeIdentification = 0x1F84;
 // No standardised device profile (CiA 301 7.5.2.1: 0x0000 in the low word).
 inline constexpr std::uint32_t kDeviceTypeNoProfile = 0x00000000;
 inline constexpr std::uint32_t kSyncProducer = 1U << 30U;  // 0x1005 bit 30: generates SYNC
@@ -80,6 +88,22 @@ inline constexpr OdKey<std::uint32_t> kOverruns{acod::kOverruns};
 inline constexpr OdKey<std::uint32_t> kStaleSteps{acod::kStaleSteps};
 inline constexpr OdKey<std::uint8_t> kJointCount{acod::kJointCount};
 inline constexpr OdKey<std::uint32_t> kCommandCobId{acod::kCommandCobId};
+inline constexpr OdKey<std::uint8_t> kBootErrorEntries{acod::kBootError, 0};
+inline constexpr OdKey<std::uint8_t> kBootErrorNode{acod::kBootError, 1};
+inline constexpr OdKey<std::uint8_t> kBootErrorCode{acod::kBootError, 2};
+inline constexpr OdKey<std::uint32_t> kBootErrorObject{acod::kBootError, 3};  // index<<16|sub<<8
+inline constexpr OdKey<std::uint32_t> kBootErrorExpected{acod::kBootError, 4};
+inline constexpr OdKey<std::uint32_t> kBootErrorRead{acod::kBootError, 5};
+inline constexpr OdKey<std::uint32_t> kBootErrorAbort{acod::kBootError, 6};
+inline constexpr OdKey<std::uint8_t> kConfigureBoards{acod::kConfigureBoards};
+// Check c (0 device type .. 4 serial number) of the board with node-ID `node` (0: sub 0).
+constexpr OdKey<std::uint32_t> identity_check(std::size_t c, std::uint8_t node) {
+  return OdKey<std::uint32_t>{static_cast<std::uint16_t>(acod::kDeviceTypeIdentification + c),
+                              node};
+}
+constexpr OdKey<std::uint8_t> identity_check_entries(std::size_t c) {
+  return OdKey<std::uint8_t>{static_cast<std::uint16_t>(acod::kDeviceTypeIdentification + c), 0};
+}
 }  // namespace acentry
 
 // What the table needs of an arm controller's configuration (the defaults: the bundled
@@ -94,7 +118,57 @@ struct ArmControllerTable {
   std::uint16_t joint_heartbeat_timeout_ms = 250;
   std::uint8_t joints = 3;
   std::array<std::uint8_t, kArmMaxJoints> joint_nodes{0x11, 0x12, 0x13};
+  std::array<BoardIdentity, kArmMaxJoints> identity{};
+  bool configure_boards = true;
 };
+
+inline constexpr std::size_t kIdentityChecks = 5;  // 0x1F84-0x1F88
+
+constexpr std::uint32_t identity_value(const BoardIdentity& i, std::size_t c) {
+  switch (c) {
+    case 0:
+      return i.device_type;
+    case 1:
+      return i.vendor_id;
+    case 2:
+      return i.product_code;
+    case 3:
+      return i.revision;
+    default:
+      return i.serial;
+  }
+}
+
+// The CiA 302 identity arrays: one entry per configured board, at its node-ID.
+template <typename Row>
+constexpr void arm_controller_identity_objects(const ArmControllerTable& v, Row&& row) {
+  using enum protocol::OdAccess;
+  using protocol::OdObject;
+  constexpr std::array<const char*, kIdentityChecks> kObjects{
+      "Device type identification", "Vendor identification", "Product code", "Revision number",
+      "Serial number"};
+  constexpr std::array<std::array<const char*, kArmMaxJoints>, kIdentityChecks> kNames{{
+      {"Device type, joint 1", "Device type, joint 2", "Device type, joint 3"},
+      {"Vendor-ID, joint 1", "Vendor-ID, joint 2", "Vendor-ID, joint 3"},
+      {"Product code, joint 1", "Product code, joint 2", "Product code, joint 3"},
+      {"Revision number, joint 1", "Revision number, joint 2", "Revision number, joint 3"},
+      {"Serial number, joint 1", "Serial number, joint 2", "Serial number, joint 3"},
+  }};
+  std::uint8_t highest = 0;
+  for (std::size_t k = 0; k < v.joints && k < kArmMaxJoints; ++k) {
+    highest = v.joint_nodes[k] > highest ? v.joint_nodes[k] : highest;
+  }
+  for (std::size_t c = 0; c < kIdentityChecks; ++c) {
+    row.object(kObjects[c], static_cast<std::uint16_t>(acod::kDeviceTypeIdentification + c),
+               OdObject::kArray);
+    row("Highest sub-index supported", acentry::identity_check_entries(c), kConst, highest, highest,
+        highest);
+    for (std::size_t k = 0; k < v.joints && k < kArmMaxJoints; ++k) {
+      row(kNames[c][k], acentry::identity_check(c, v.joint_nodes[k]), kReadOnly,
+          identity_value(v.identity[k], c));
+    }
+  }
+}
 
 // 0x1016:k, consumer heartbeat time: node-ID in bits 16-23, time in ms in bits 0-15.
 constexpr std::uint32_t consumer_heartbeat_value(const ArmControllerTable& v, std::size_t k) {
@@ -139,14 +213,25 @@ constexpr void arm_controller_objects(const ArmControllerTable& v, std::uint8_t 
   row("Product code", acentry::kProductCode, kReadOnly, v.product_code);
   row("Revision number", acentry::kRevisionNumber, kReadOnly, v.revision);
   row("Serial number", acentry::kSerialNumber, kReadOnly, v.serial);
+  arm_controller_identity_objects(v, row);
   row("NMT startup", acentry::kNmtStartup, kConst, acod::kNmtMaster);
-  row("Arm fault (0 none)", acentry::kArmFault, kReadOnly, 0, 6, 0);
+  row("Arm fault (0 none)", acentry::kArmFault, kReadOnly, 0, 7, 0);
   row("Control steps", acentry::kControlSteps, kReadOnly, 0);
   row("Loop overruns", acentry::kOverruns, kReadOnly, 0);
   row("Stale-feedback steps", acentry::kStaleSteps, kReadOnly, 0);
   row("Joint boards", acentry::kJointCount, kConst, 1, kArmMaxJoints, v.joints);
   row("COB-ID of the shared command PDO", acentry::kCommandCobId, kConst,
       protocol::kCobRpdo1 + node, kNodeRelative);
+  row.object("Board boot error", acod::kBootError, OdObject::kRecord);
+  row("Highest sub-index supported", acentry::kBootErrorEntries, kConst, 6, 6, 6);
+  row("Node-ID (0 none)", acentry::kBootErrorNode, kReadOnly, 0);
+  row("CiA 302-2 error code (ASCII)", acentry::kBootErrorCode, kReadOnly, 0);
+  row("Object (index, sub-index)", acentry::kBootErrorObject, kReadOnly, 0);
+  row("Expected value", acentry::kBootErrorExpected, kReadOnly, 0);
+  row("Value read", acentry::kBootErrorRead, kReadOnly, 0);
+  row("SDO abort code", acentry::kBootErrorAbort, kReadOnly, 0);
+  row("Configure boards at boot", acentry::kConfigureBoards, kConst, 0, 1,
+      v.configure_boards ? 1 : 0);
 }
 
 inline constexpr std::uint8_t kArmTableNodeId = 1;
@@ -198,6 +283,12 @@ struct ArmControllerSlots {
   protocol::OdSlot<std::uint32_t> control_steps;
   protocol::OdSlot<std::uint32_t> overruns;
   protocol::OdSlot<std::uint32_t> stale_steps;
+  protocol::OdSlot<std::uint8_t> boot_node;
+  protocol::OdSlot<std::uint8_t> boot_code;
+  protocol::OdSlot<std::uint32_t> boot_object;
+  protocol::OdSlot<std::uint32_t> boot_expected;
+  protocol::OdSlot<std::uint32_t> boot_read;
+  protocol::OdSlot<std::uint32_t> boot_abort;
 };
 
 inline ArmControllerSlots find_arm_controller_slots(const ArmControllerDictionary& d) {
@@ -211,6 +302,12 @@ inline ArmControllerSlots find_arm_controller_slots(const ArmControllerDictionar
   s.control_steps = d.slot(acentry::kControlSteps);
   s.overruns = d.slot(acentry::kOverruns);
   s.stale_steps = d.slot(acentry::kStaleSteps);
+  s.boot_node = d.slot(acentry::kBootErrorNode);
+  s.boot_code = d.slot(acentry::kBootErrorCode);
+  s.boot_object = d.slot(acentry::kBootErrorObject);
+  s.boot_expected = d.slot(acentry::kBootErrorExpected);
+  s.boot_read = d.slot(acentry::kBootErrorRead);
+  s.boot_abort = d.slot(acentry::kBootErrorAbort);
   return s;
 }
 

@@ -1,6 +1,7 @@
 // Why an arm controller stopped its arm (ArmFault, latched until reset()), and how it says so
 // on the bus: the EMCY code and error-register bits of each fault (CiA 301 Table 21; 0xFF01
-// and 0xFF02 are device-specific: a joint board's own report).
+// and 0xFF02 are device-specific: a joint board's own report; 0xFF03 a board that failed
+// its CiA 302 boot, with its node-ID and the CiA 302-2 error letter in the EMCY).
 #pragma once
 
 #include "firmware/protocol/emcy.hpp"
@@ -17,6 +18,7 @@ enum class ArmFault : std::uint8_t {
   kJointRebooted,
   kStaleFeedback,     // a control step without every joint's feedback of this period
   kNonFiniteCommand,  // the role returned a non-finite torque
+  kBoardBoot,         // a board failed its boot (boot_error(), 0x2006) or the set-up is bad
 };
 
 struct ArmEmcy {
@@ -40,6 +42,8 @@ constexpr ArmEmcy arm_controller_emcy(ArmFault f) {
       return {protocol::emcy_code::kRpdoTimeout, kGeneric | kCommunication};
     case ArmFault::kNonFiniteCommand:
       return {protocol::emcy_code::kSoftwareError, kGeneric | kManufacturer};
+    case ArmFault::kBoardBoot:
+      return {0xFF03, kGeneric | kManufacturer};
   }
   return {0xFF00, kGeneric};
 }

@@ -5,8 +5,11 @@
 // `--device joint-board` (the default): 1-3 joint boards, each with a simulated joint: an
 // inertia with viscous friction (J = 1e-3 kg m^2, b = 5e-3 N m s/rad; about the Omni's first
 // joint) integrated every millisecond, behind a 15000-count encoder. `--device
-// arm-controller`: an arm controller (its boards 0x11-0x13 absent), producing SYNC and
-// heartbeat; no control law runs. Time is the process's monotonic clock: the boards' heartbeats,
+// arm-controller`: an arm controller with its three boards 0x11-0x13 on the same bus, which
+// it boots as a CiA 302 master (identity, ratings, PDO configuration, NMT start) before it
+// produces SYNC; no control law runs, so the boards stay operational and disabled. Every
+// frame a node sends reaches the other nodes of the process as well as standard output, as
+// on one bus. Time is the process's monotonic clock: the boards' heartbeats,
 // watchdogs and SDO timeouts run in real time, as on a bus. A malformed line is reported on
 // standard error (with its number and what was expected) and ignored; end of input ends the
 // process.
@@ -45,7 +48,9 @@ void put_hex(std::string& out, unsigned v, int digits) {
 // Frames the boards send, collected as lines and written at the end of each pass.
 struct LineBus {
   std::string* out = nullptr;
+  std::vector<Frame>* local = nullptr;  // for the process's other nodes
   antsm::hal::SendResult send(const Frame& f) const {
+    local->push_back(f);
     put_hex(*out, f.id, 3);
     out->push_back('#');
     for (std::size_t k = 0; k < f.dlc; ++k) {
@@ -133,13 +138,18 @@ class Bridge {
       antsm::node::ArmControllerConfig<3> c;
       c.node_id = static_cast<std::uint8_t>(first_node);
       c.joint_nodes = {0x11, 0x12, 0x13};
+      const antsm::node::JointBoardDefaults factory;
+      c.rated_torque_nm.fill(1e-3 * factory.rated_torque_mnm);
+      c.counts_per_rev.fill(factory.encoder_counts);
+      c.configure_boards = true;  // the boards below leave the factory with slot 0 each
       arm_ = std::make_unique<Arm>(bus_, c);
       arm_->boot(now_ns());
-      return;
+      boards = 3;
+      first_node = 0x11;
     }
     for (int k = 0; k < boards; ++k) {
       antsm::node::JointBoardDefaults d;
-      d.slot = static_cast<std::uint8_t>(k);
+      d.slot = static_cast<std::uint8_t>(arm_ ? 0 : k);  // the arm controller writes the slot
       joints_.push_back(std::make_unique<SimulatedJoint>());
       nodes_.push_back(std::make_unique<Board>(bus_, *joints_.back(),
                                                static_cast<std::uint8_t>(first_node + k), d));
@@ -165,6 +175,7 @@ class Bridge {
       }
     }
     deliver_lines();
+    deliver_local();
     if (!out_.empty()) {
       std::cout.write(out_.data(), static_cast<std::streamsize>(out_.size()));
       std::cout.flush();
@@ -224,9 +235,28 @@ class Bridge {
     }
   }
 
+  // What the nodes sent, to the other nodes (a node ignores its own frames), until quiet.
+  void deliver_local() {
+    for (int round = 0; round < kMaxRounds && !local_.empty(); ++round) {
+      std::vector<Frame> frames;
+      frames.swap(local_);
+      for (const Frame& f : frames) {
+        if (arm_) {
+          arm_->on_frame(f, now_ns());
+        }
+        for (auto& n : nodes_) {
+          n->on_frame(f, now_ns());
+        }
+      }
+    }
+    local_.clear();  // a node that answers forever is cut off here
+  }
+
+  static constexpr int kMaxRounds = 64;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::string out_;
-  LineBus bus_{&out_};
+  std::vector<Frame> local_;
+  LineBus bus_{&out_, &local_};
   std::vector<std::unique_ptr<SimulatedJoint>> joints_;
   std::vector<std::unique_ptr<Board>> nodes_;
   std::unique_ptr<Arm> arm_;
@@ -242,7 +272,8 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"joint-board", "arm-controller"}));
   int boards = 1;
   int first_node = 0;
-  app.add_option("--boards", boards, "joint boards, command slots 0, 1, 2")
+  app.add_option("--boards", boards,
+                 "joint boards, command slots 0, 1, 2 (an arm controller has its three)")
       ->check(CLI::Range(1, 3));
   app.add_option("--node", first_node,
                  "the node-ID (of the first board: the others follow); default 0x11, or 1")

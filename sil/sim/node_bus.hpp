@@ -20,7 +20,8 @@
 // joints at 1 Mbit/s), the joint velocity as the boards compute it (angle difference over the
 // period, 1 mrad/s units), angles in encoder increments and torques in per mille of the rated
 // torque. The nodes boot, are started (NMT) and enabled (CiA 402) before t = 0, with the
-// plant held, as an operator enables a robot before an experiment.
+// plant held, as an operator enables a robot before an experiment; the arm controller
+// identifies each board and writes its PDO configuration and SYNC period first (CiA 302).
 #pragma once
 
 #include "firmware/node/arm_controller.hpp"
@@ -96,8 +97,31 @@ inline const char* name_of(node::ArmFault f) {
       return "stale feedback";
     case node::ArmFault::kNonFiniteCommand:
       return "non-finite command";
+    case node::ArmFault::kBoardBoot:
+      return "board boot failed";
   }
   return "unknown";
+}
+
+// A board's boot error in words, with its values ("" when there is none).
+inline std::string describe(const node::BootError& e) {
+  if (e.node == 0) {
+    return "";
+  }
+  const auto hex = [](std::uint32_t v, int digits) {
+    std::string s(static_cast<std::size_t>(digits), '0');
+    for (int k = digits - 1; k >= 0; --k, v >>= 4U) {
+      s[static_cast<std::size_t>(k)] = "0123456789ABCDEF"[v & 0xFU];
+    }
+    return s;
+  };
+  const std::string s = "; board 0x" + hex(e.node, 2) + ", CiA 302-2 error " +
+                        std::string(1, static_cast<char>(e.code)) + " at 0x" + hex(e.index, 4) +
+                        ":" + hex(e.sub, 2);
+  if (e.abort_code != 0) {
+    return s + ": SDO abort 0x" + hex(e.abort_code, 8);
+  }
+  return s + ": read 0x" + hex(e.read, 8) + ", expected 0x" + hex(e.expected, 8);
 }
 
 template <int N>
@@ -115,6 +139,10 @@ class NodeBus {
     ac.node_id = kArmNode;
     ac.period = c.period;
     ac.max_torque_permille = c.max_torque_permille;
+    // The arm controller writes each board's PDO configuration at boot (CiA 302): the boards
+    // start from their factory set-up, with only their ratings and limits built in.
+    ac.configure_boards = true;
+    ac.board_rpdo_transmission = node::od::kTransmissionEventDriven;
     for (std::size_t k = 0; k < kJoints; ++k) {
       ac.joint_nodes[k] = static_cast<std::uint8_t>(kFirstJointNode + k);
       ac.rated_torque_nm[k] = c.rated_torque_nm[k];
@@ -156,7 +184,8 @@ class NodeBus {
       }
     }
     throw std::runtime_error("CAN nodes not enabled after " + std::to_string(kBootPeriods) +
-                             " periods (arm fault: " + name_of(arm_->fault()) + ")");
+                             " periods (arm fault: " + name_of(arm_->fault()) +
+                             describe(arm_->boot_error()) + ")");
   }
 
   struct Period {
@@ -257,16 +286,12 @@ class NodeBus {
   };
 
   static node::JointBoardDefaults board_defaults(const NodeBusConfig<N>& c, std::size_t k) {
-    node::JointBoardDefaults d;
-    d.slot = static_cast<std::uint8_t>(k);
-    d.rpdo_cob_id = protocol::kCobRpdo1 + kArmNode;
-    d.rpdo_transmission = node::od::kTransmissionEventDriven;
+    node::JointBoardDefaults d;  // the PDOs and the period: written by the arm controller
     d.rated_torque_mnm = static_cast<std::uint32_t>(std::lround(c.rated_torque_nm[k] * 1e3));
     d.max_torque_permille = c.max_torque_permille;
     d.encoder_counts = static_cast<std::uint32_t>(std::lround(c.counts_per_rev));
     d.position_min = std::numeric_limits<std::int32_t>::min();  // the plant's hard stops act
     d.position_max = std::numeric_limits<std::int32_t>::max();
-    d.cycle_us = static_cast<std::uint32_t>(c.period / 1000);
     return d;
   }
 

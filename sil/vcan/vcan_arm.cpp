@@ -82,6 +82,7 @@ antsm::node::ArmControllerConfig<3> config() {
     c.rated_torque_nm[k] = l.torque_max(static_cast<int>(k));
     c.counts_per_rev[k] = antsm::sil::kIdealCountsPerRev;
   }
+  c.board_rpdo_transmission = antsm::node::od::kTransmissionEventDriven;  // written at boot
   return c;
 }
 

@@ -8,8 +8,8 @@
 // board it then runs the NMT services, walks CiA 402 to operation enabled through
 // 0x6040/0x6041 in its own PDOs, sends torque commands, reads the feedback, and sees the
 // watchdog's EMCY and the EMCY error reset; for an arm controller (the NMT master of its
-// own bus, which takes no NMT commands) it checks its heartbeat and SYNC production against
-// 0x1017 and 0x1006. Prints what it checked; exits 1 with the list of mismatches if any.
+// own bus, which takes no NMT commands) it checks the CiA 302 boot of its three boards (on the
+// same bus) and its heartbeat and SYNC production against 0x1017 and 0x1006. Prints what it checked; exits 1 with the list of mismatches if any.
 //
 // Usage: conformance.js --bridge PATH --eds PATH [--device joint-board|arm-controller] [--node ID]
 'use strict';
@@ -368,6 +368,37 @@ async function armProduction(device, bridge) {
     return { heartbeats: beats.length, syncs, hbMs, cycleUs };
 }
 
+// The arm controller boots its boards as a CiA 302 master (all on the bridge's one bus): each
+// board's device type 0x1000 and product code 0x1018:02 are read, and its PDO mapping is
+// written, before the board is sent NMT start; SYNC begins after the last start.
+async function armBoot(bridge) {
+    const boards = [0x11, 0x12, 0x13];
+    for (let k = 0; k < 20 && !boards.every((b) => startIndex(bridge.frames, b) >= 0); ++k)
+        await sleep(50);
+    const answered = (b, index, sub, scs) => bridge.frames.findIndex((m) => m.id === 0x580 + b &&
+        (m.data[0] & 0xE0) === scs && m.data.readUInt16LE(1) === index && m.data[3] === sub);
+    let lastStart = -1;
+    for (const b of boards) {
+        const start = startIndex(bridge.frames, b);
+        check(start >= 0, `board ${hex(b, 2)} was never started`);
+        const type = answered(b, 0x1000, 0, 0x40);
+        const product = answered(b, 0x1018, 2, 0x40);
+        const mapping = answered(b, 0x1600, 0, 0x60);
+        check(type >= 0 && type < start, `board ${hex(b, 2)}: 0x1000 not read before NMT start`);
+        check(product >= 0 && product < start, `board ${hex(b, 2)}: 0x1018:02 not read before NMT start`);
+        check(mapping >= 0 && mapping < start, `board ${hex(b, 2)}: 0x1600 not written before NMT start`);
+        lastStart = Math.max(lastStart, start);
+    }
+    const firstSync = bridge.frames.findIndex((m) => m.id === 0x80);
+    check(firstSync > lastStart, 'SYNC before every board was started');
+    const sdo = bridge.frames.filter((m) => m.id >= 0x611 && m.id <= 0x613).length;
+    return { boards: boards.length, sdoRequests: sdo };
+}
+
+function startIndex(frames, b) {
+    return frames.findIndex((m) => m.id === 0x000 && m.data[0] === 0x01 && m.data[1] === b);
+}
+
 async function main() {
     // node-canopen's own parser reads the EDS (a malformed one throws).
     const eds = Eds.fromFile(edsPath);
@@ -389,6 +420,7 @@ async function main() {
     const isBoard = kind === 'joint-board';
     const nmt = isBoard ? await nmtServices(master, bridge) : null;
     const drive = isBoard ? await cia402(master, bridge) : null;
+    const boot = isBoard ? null : await armBoot(bridge);
     const arm = isBoard ? null : await armProduction(master, bridge);
     bridge.close();
     master.stop();
@@ -406,6 +438,8 @@ async function main() {
             'and error reset EMCY 0x0000 seen');
     }
     else {
+        console.log(`  CiA 302 boot: ${boot.boards} boards identified (0x1000, 0x1018:02) and their ` +
+            `PDOs written (${boot.sdoRequests} SDO requests) before NMT start; SYNC after the last start`);
         console.log(`  production: ${arm.heartbeats} heartbeats (0x1017 = ${arm.hbMs} ms, operational) ` +
             `and ${arm.syncs} SYNCs (0x1006 = ${arm.cycleUs} us) in 1 s`);
     }

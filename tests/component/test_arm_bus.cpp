@@ -31,6 +31,9 @@ struct HoldLaw {
 };
 
 constexpr TimeNs kMs = 1'000'000;
+// Boot (the CiA 302 identification and PDO configuration, about one SDO transfer per board
+// and period with this rig's three deliveries a period), NMT start and the enable sequence.
+constexpr int kEnablePeriods = 60;
 
 class ArmBus : public ::testing::Test {
  protected:
@@ -97,7 +100,7 @@ class ArmBus : public ::testing::Test {
 };
 
 TEST_F(ArmBus, StartsTheBoardsEnablesThemAndClosesTheLoop) {
-  for (int k = 0; k < 20; ++k) {
+  for (int k = 0; k < kEnablePeriods; ++k) {
     period();
   }
   ASSERT_TRUE(arm->all_enabled());
@@ -109,7 +112,8 @@ TEST_F(ArmBus, StartsTheBoardsEnablesThemAndClosesTheLoop) {
   // Start-up bursts (boot-up, SYNC, three NMT starts) may find the 3 mailboxes busy; in
   // steady state no frame may be refused.
   const std::uint32_t tx_failures = arm->counters().tx_failures;
-  joints[0].counts = 1500;  // 0.628 rad
+  const hal::loopback::BusStats enabled = bus.stats();  // the boot's SDO traffic is over
+  joints[0].counts = 1500;                              // 0.628 rad
   period();
   const Vec3 tau = period();
   period();  // cyclic synchronous: a command takes effect at the next SYNC
@@ -120,14 +124,19 @@ TEST_F(ArmBus, StartsTheBoardsEnablesThemAndClosesTheLoop) {
   EXPECT_NEAR(arm->joint_angles()(0), 1500 * 2 * std::numbers::pi / 15000, 1e-12);
   EXPECT_EQ(arm->counters().overruns, 0U);
   EXPECT_EQ(arm->counters().tx_failures, tx_failures);  // none in steady state
+  for (int k = 0; k < 200; ++k) {                       // two heartbeat periods of every node
+    period();
+  }
   // Bus load of the running arm: SYNC, one command and three feedback frames per ms (plus
   // heartbeats), between the nominal lengths (0.49) and the worst-case budget (0.5976).
-  EXPECT_GT(bus.stats().load(), 0.45);
-  EXPECT_LT(bus.stats().load(), 0.5976);
+  const double load = static_cast<double>(bus.stats().busy_ns - enabled.busy_ns) /
+                      static_cast<double>(bus.stats().elapsed_ns - enabled.elapsed_ns);
+  EXPECT_GT(load, 0.45);
+  EXPECT_LT(load, 0.5976);
 }
 
 TEST_F(ArmBus, ASilentJointMeansStaleFeedbackZeroTorqueAndItsOwnWatchdog) {
-  for (int k = 0; k < 20; ++k) {
+  for (int k = 0; k < kEnablePeriods; ++k) {
     period();
   }
   ASSERT_TRUE(arm->all_enabled());
@@ -145,7 +154,7 @@ TEST_F(ArmBus, ASilentJointMeansStaleFeedbackZeroTorqueAndItsOwnWatchdog) {
 }
 
 TEST_F(ArmBus, AJointEmergencyStopsTheArmAndNamesTheCause) {
-  for (int k = 0; k < 20; ++k) {
+  for (int k = 0; k < kEnablePeriods; ++k) {
     period();
   }
   joints[2].counts = 7000;  // past the board's software limit
@@ -223,7 +232,7 @@ TEST_F(ArmBus, TheArmControllerReportsItsFaultByEmcyAndSdo) {
 }
 
 TEST_F(ArmBus, ALostHeartbeatIsDetected) {
-  for (int k = 0; k < 20; ++k) {
+  for (int k = 0; k < kEnablePeriods; ++k) {
     period();
   }
   alive[0] = false;

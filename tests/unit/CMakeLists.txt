@@ -37,6 +37,7 @@ set(antsm_unit_sources
   test_cia402_power.cpp
   test_joint_pdo.cpp
   test_sdo_server.cpp
+  test_sdo_client.cpp
   test_object_dictionary.cpp
   test_agent_packet.cpp
   test_joint_board.cpp

@@ -105,14 +105,14 @@ inline node::ArmControllerConfig<kJoints> arm_config() {
     c.rated_torque_nm[k] = kRatedTorqueNm;
     c.counts_per_rev[k] = kCountsPerRev;
   }
+  c.board_rpdo_transmission = node::od::kTransmissionEventDriven;  // written at boot
   return c;
 }
 
-inline node::JointBoardDefaults board_defaults(std::size_t k) {
+inline node::JointBoardDefaults board_defaults() {
+  // The PDOs and the period are the arm controller's to write at boot (CiA 302): only the
+  // ratings and limits are built into the board.
   node::JointBoardDefaults d;
-  d.slot = static_cast<std::uint8_t>(k);
-  d.rpdo_cob_id = protocol::kCobRpdo1 + kArmNode;
-  d.rpdo_transmission = node::od::kTransmissionEventDriven;
   d.rated_torque_mnm = static_cast<std::uint32_t>(kRatedTorqueNm * 1e3);
   d.encoder_counts = static_cast<std::uint32_t>(kCountsPerRev);
   d.position_min = -kLimitCounts;
@@ -179,9 +179,9 @@ class ArmImage {
   Arm arm_{bus_.port(0), arm_config()};
   std::array<PlantJoint, kJoints> joints_{{{&plant_, 0}, {&plant_, 1}, {&plant_, 2}}};
   std::array<Board, kJoints> boards_{
-      {{bus_.port(1), joints_[0], kFirstJointNode, board_defaults(0)},
-       {bus_.port(2), joints_[1], kFirstJointNode + 1, board_defaults(1)},
-       {bus_.port(3), joints_[2], kFirstJointNode + 2, board_defaults(2)}}};
+      {{bus_.port(1), joints_[0], kFirstJointNode, board_defaults()},
+       {bus_.port(2), joints_[1], kFirstJointNode + 1, board_defaults()},
+       {bus_.port(3), joints_[2], kFirstJointNode + 2, board_defaults()}}};
   bool published_ = true;
 };
 
@@ -305,6 +305,7 @@ int ArmImage<Test>::run() {
   StepTiming timing;
   bool finite = true;
   const std::uint32_t steps_before = arm_.counters().control_steps;
+  const std::uint32_t stale_before = arm_.counters().stale_steps;  // the boot's
   for (int p = 0; p < kPeriods; ++p) {
     now += kPeriod;
     finite = period(now, dwt, timing).allFinite() && finite;
@@ -313,7 +314,7 @@ int ArmImage<Test>::run() {
   report(enabled_at, steps, timing, dwt);
   bool ok = check(enabled_at > 0, "joint boards reached operation enabled");
   ok = check(arm_.fault() == node::ArmFault::kNone, "no arm fault latched") && ok;
-  ok = check(steps == kPeriods && arm_.counters().stale_steps == 0,
+  ok = check(steps == kPeriods && arm_.counters().stale_steps == stale_before,
              "every period ran the role on fresh feedback") &&
        ok;
   ok = check(finite, "every torque finite") && ok;
