@@ -68,13 +68,14 @@ target_link_libraries(antsm-canopen-bridge PRIVATE antsm::firmware antsm::hal CL
 target_include_directories(antsm-canopen-bridge PRIVATE "${PROJECT_SOURCE_DIR}")
 
 # The vcan node processes (tests/vcan): the arm controller and the joint boards of one
-# simulated Omni as separate processes over SocketCAN. Their own output folder, which the
+# simulated Omni as separate processes over SocketCAN, and the CANopen test devices with
+# their line relay for node-canopen (antsm-vcan-canopen). Their own output folder, which the
 # vcan suite packs into its VM.
 if(TARGET antsm_hal_socketcan AND ANTSM_VCAN_NODES)
   add_library(antsm_vcan_support STATIC vcan/realtime.cpp)
   target_link_libraries(antsm_vcan_support PUBLIC antsm::hal_socketcan PRIVATE antsm_warnings
                         antsm_sanitizers)
-  foreach(node arm joints)
+  foreach(node arm joints canopen)
     add_executable(antsm-vcan-${node} vcan/vcan_${node}.cpp)
     target_link_libraries(antsm-vcan-${node} PRIVATE antsm_sil antsm_vcan_support CLI11::CLI11
                           antsm_warnings antsm_sanitizers)

@@ -8,10 +8,17 @@
 // board it then runs the NMT services, walks CiA 402 to operation enabled through
 // 0x6040/0x6041 in its own PDOs, sends torque commands, reads the feedback, and sees the
 // watchdog's EMCY and the EMCY error reset; for an arm controller (the NMT master of its
-// own bus, which takes no NMT commands) it checks the CiA 302 boot of its three boards (on the
-// same bus) and its heartbeat and SYNC production against 0x1017 and 0x1006. Prints what it checked; exits 1 with the list of mismatches if any.
+// own bus, which takes no NMT commands) it checks the CiA 302 boot of its three boards (on
+// the same bus) and its heartbeat and SYNC production against 0x1017 and 0x1006. Prints
+// what it checked; exits 1 with the list of mismatches if any.
+//
+// With --can IFACE the devices are processes on a SocketCAN interface (the vcan tier): --bridge
+// is then antsm-vcan-canopen, run once as the master's line relay (--relay) and once per
+// device process (the joint board; or the arm controller and, as a process of their own,
+// its three boards), each with its own sockets.
 //
 // Usage: conformance.js --bridge PATH --eds PATH [--device joint-board|arm-controller] [--node ID]
+//                       [--can IFACE]
 'use strict';
 
 const { spawn } = require('child_process');
@@ -33,6 +40,7 @@ function arg(name, fallback) {
 const bridgePath = arg('--bridge');
 const edsPath = arg('--eds');
 const kind = arg('--device', 'joint-board');
+const can = arg('--can', '');
 if (kind !== 'joint-board' && kind !== 'arm-controller')
     throw new Error(`--device ${kind}: expected joint-board or arm-controller`);
 const node = parseInt(arg('--node', kind === 'joint-board' ? '0x11' : '0x01'));
@@ -64,8 +72,10 @@ class Bridge {
     constructor(exe, device) {
         this.frames = [];
         this.listeners = [];
-        this.proc = spawn(exe, ['--device', kind, '--node', String(node)],
-            { stdio: ['pipe', 'pipe', 'inherit'] });
+        this.devices = [];
+        this.exe = exe;
+        const args = can ? ['--relay', '--interface', can] : ['--device', kind, '--node', String(node)];
+        this.proc = spawn(exe, args, { stdio: ['pipe', 'pipe', 'inherit'] });
         this.proc.on('exit', (code, sig) => {
             if (!this.closing)
                 failures.push(`the bridge exited (${code ?? sig})`);
@@ -90,6 +100,15 @@ class Bridge {
                 m.id.toString(16).padStart(3, '0') + '#' + Buffer.from(m.data).toString('hex') + '\n');
         });
     }
+    // --can: a device process on the bus (its own sockets), ended by close().
+    spawnDevice(args) {
+        const p = spawn(this.exe, [...args, '--interface', can], { stdio: ['ignore', 'inherit', 'inherit'] });
+        p.on('exit', (code, sig) => {
+            if (!this.closing)
+                failures.push(`device process ${args.join(' ')} exited (${code ?? sig})`);
+        });
+        this.devices.push(p);
+    }
     // The next frame with this COB-ID (and matching `pred`), within `ms`.
     next(id, ms = 500, pred = () => true) {
         return new Promise((resolve) => {
@@ -110,6 +129,8 @@ class Bridge {
     close() {
         this.closing = true;
         this.proc.stdin.end();
+        for (const p of this.devices)
+            p.kill('SIGTERM');
     }
 }
 
@@ -411,7 +432,17 @@ async function main() {
     master.eds.addSdoClientParameter(node, 0x600 + node, 0x580 + node);
     const bridge = new Bridge(bridgePath, master);
     master.start();
-    const bootUp = await bridge.next(0x700 + node, 2000, (m) => m.data[0] === 0x00);
+    const booted = bridge.next(0x700 + node, can ? 10000 : 2000, (m) => m.data[0] === 0x00);
+    if (can) {
+        await sleep(300);  // the relay's socket is bound: every device frame reaches the master
+        if (kind === 'joint-board') {
+            bridge.spawnDevice(['--device', 'joint-board', '--node', String(node)]);
+        } else {
+            bridge.spawnDevice(['--device', 'joint-board', '--boards', '3', '--node', '17']);
+            bridge.spawnDevice(['--device', 'arm-controller', '--boards', '0', '--node', String(node)]);
+        }
+    }
+    const bootUp = await booted;
     check(bootUp !== null, 'no boot-up message');
 
     const list = entries(dcf);
@@ -426,7 +457,8 @@ async function main() {
     master.stop();
 
     console.log(`node-canopen ${require('canopen/package.json').version}, EDS ${path.basename(edsPath)} ` +
-        `(${[...eds.values()].length} objects), node ${hex(node, 2)}`);
+        `(${[...eds.values()].length} objects), node ${hex(node, 2)}` +
+        (can ? `, device processes on ${can}` : ', antsm-canopen-bridge'));
     console.log(`  read ${reads.read} entries by SDO: ${reads.compared} equal their EDS default, ` +
         `${reads.processData} process data, ${reads.noData} empty error-history entries (0x08000024)`);
     console.log(`  writes: ${writes.accepted} accepted (the default back), ${writes.aborted} aborted ` +

@@ -23,6 +23,9 @@
 # otherwise; it only installs missing Debian packages).
 # Each test gets VCAN_IF=vcan0, VCAN_RESULTS_DIR (its own results directory),
 # VCAN_BIN_DIR (where the binaries are) and runs in a scratch directory.
+# canopen_conformance.sh also gets node (packed from the host's PATH into the VM) and
+# CANOPEN_SUITE, CANOPEN_MODULES, CANOPEN_EDS_DIR (tests/canopen, node-canopen from
+# scripts/install_canopen_master.sh in build/canopen-master, the committed EDS files).
 # Prints one line per test and "vcan: N passed, N failed"; exits non-zero
 # when any test fails or the VM does.
 set -euo pipefail
@@ -37,6 +40,7 @@ suite_tests=(
   socketcan_gtest.sh
   candump_nodes.sh
   closed_loop_1khz.sh
+  canopen_conformance.sh
 )
 
 log() { printf '%s: %s\n' "$prog" "$*" >&2; }
@@ -181,11 +185,31 @@ EOF
 test_names=()
 for t in "${tests[@]}"; do test_names+=("$(basename "$t" .sh)"); done
 
+# node-canopen for canopen_conformance.sh: node itself, the installed package, the suite and
+# the EDS files; a missing one is an error, not a skipped test.
+canopen_native_env=()
+canopen_vm_args=()
+if [[ " ${test_names[*]} " == *" canopen_conformance "* ]]; then
+  node_bin="$(command -v node || true)"
+  modules="$repo_root/build/canopen-master/node_modules"
+  [[ -n "$node_bin" ]] || die "canopen_conformance needs node (Debian package nodejs; scripts/bootstrap.sh host installs it)"
+  [[ -d "$modules/canopen" ]] || die "canopen_conformance needs node-canopen in $modules; run scripts/install_canopen_master.sh"
+  canopen_native_env=(CANOPEN_SUITE="$repo_root/tests/canopen" CANOPEN_MODULES="$modules"
+                      CANOPEN_EDS_DIR="$repo_root/firmware/node")
+  canopen_vm_args=(--bin "$node_bin" --file "$modules:/opt/canopen/node_modules"
+                   --file "$repo_root/tests/canopen/conformance.js:/opt/canopen/suite/conformance.js"
+                   --file "$repo_root/firmware/node/joint_board.eds:/opt/canopen/eds/joint_board.eds"
+                   --file "$repo_root/firmware/node/arm_controller.eds:/opt/canopen/eds/arm_controller.eds"
+                   --env CANOPEN_SUITE=/opt/canopen/suite --env CANOPEN_MODULES=/opt/canopen/node_modules
+                   --env CANOPEN_EDS_DIR=/opt/canopen/eds)
+fi
+
 log "mode: $mode; tests: ${test_names[*]}; binaries: ${#bins[@]}${bin_dir:+ from $bin_dir}"
 set +e
 if [[ "$mode" == native ]]; then
   command -v candump >/dev/null || log "warning: candump not on PATH (Debian package can-utils; scripts/bootstrap.sh vcan)"
-  PATH="${bin_dir:+$bin_dir:}$PATH" VCAN_BIN_DIR="${bin_dir:-}" VCAN_RESULTS_DIR="$results_dir" \
+  env ${canopen_native_env[@]+"${canopen_native_env[@]}"} \
+    PATH="${bin_dir:+$bin_dir:}$PATH" VCAN_BIN_DIR="${bin_dir:-}" VCAN_RESULTS_DIR="$results_dir" \
     VCAN_TEST_TIMEOUT="$test_timeout" sh "$work/vcan_suite.sh" "${tests[@]}"
   rc=$?
 else
@@ -198,6 +222,7 @@ else
     guest_tests+=("/vcan-run/tests/$(basename "$t")")
   done
   for b in ${bins[@]+"${bins[@]}"}; do run_args+=(--bin "$b"); done
+  run_args+=(${canopen_vm_args[@]+"${canopen_vm_args[@]}"})
   # The driver takes the test paths as arguments; wrap it with them.
   {
     echo '#!/bin/sh'
