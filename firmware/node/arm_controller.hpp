@@ -11,15 +11,15 @@
 // consumes their heartbeats, and watches for stale or missing feedback. On any joint fault
 // (EMCY, fault state in the statusword, lost heartbeat, an unexpected boot-up, a failed
 // boot) or stale feedback it commands zero torque and reports why (ArmFault); a fault is
-// latched until reset().
-// SYNC and the command PDO begin once every board has been started (before, no board could
-// use them, and the bus is left to the boot's SDO transfers); from then on they never stop,
-// so a quick stop reaches the healthy boards whatever happens to one of them.
-// A period whose control step starts after the next SYNC is due counts as a loop overrun.
-// The law is an arm role (arm_role.hpp): any of the thesis's roles in firmware/node/roles/.
-// It is a CANopen device itself: its dictionary (arm_controller_dictionary.hpp) answers SDO
-// requests on 0x600 + its node-ID, and each latched fault is an EMCY (arm_controller_emcy())
-// recorded in 0x1003, with EMCY 0x0000 when reset() clears it.
+// latched until reset(). SYNC and the command PDO begin once every board has been started
+// (the bus is left to the boot's SDO transfers before); from then on they stop only as
+// 0x1029:01 says on a communication error (by default never, so a quick stop reaches the
+// healthy boards whatever happens to one of them). A period whose control step starts after
+// the next SYNC is due counts as a loop overrun. The law is an arm role (arm_role.hpp): any
+// of the thesis's roles in firmware/node/roles/. It is a CANopen device itself: its
+// dictionary (arm_controller_dictionary.hpp) answers SDO requests on 0x600 + its node-ID
+// (not while stopped), and each latched fault is an EMCY (arm_controller_emcy()) recorded in
+// 0x1003, with EMCY 0x0000 when reset() clears it and makes the controller operational.
 #pragma once
 
 #include "firmware/math/types.hpp"
@@ -40,8 +40,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
-#include <concepts>
 #include <cstdint>
 #include <numbers>
 
@@ -111,7 +109,7 @@ class ArmController {
         next_sync_ = now + config_.period;
       }
       running_ = running_ || boot_.all_started();
-      if (running_) {
+      if (running_ && nmt_.state() != protocol::NmtState::kStopped) {
         hal::Frame sync;
         sync.id = protocol::kCobSync;
         send(sync);
@@ -123,7 +121,8 @@ class ArmController {
 
   void on_frame(const hal::Frame& f, TimeNs now) {
     if (!f.extended && !f.remote && f.id == protocol::kCobSdoRx + config_.node_id) {
-      if (const auto r = sdo_.handle(f, od_, ArmControllerAccess{&od_, &slots_}, now)) {
+      const auto r = sdo_.handle(f, od_, ArmControllerAccess{&od_, &slots_}, now);
+      if (r && nmt_.sdo_allowed()) {
         send(*r);
       }
       return;
@@ -225,7 +224,7 @@ class ArmController {
         latch(ArmFault::kNonFiniteCommand);
       }
     }
-    if (running_) {
+    if (running_ && nmt_.pdo_allowed()) {
       send_command(tau);
     }
     return tau;
@@ -234,6 +233,9 @@ class ArmController {
   // Clears a latched fault (an operator's decision): the boards are then re-enabled
   // through fault reset and the enable sequence. EMCY 0x0000 says the error is gone.
   void reset() {
+    if (nmt_.state() != protocol::NmtState::kOperational) {  // left by 0x1029
+      nmt_.on_frame(protocol::nmt_command_frame(protocol::NmtCommand::kStart, config_.node_id));
+    }
     if (fault_ != ArmFault::kNone) {
       send_emcy(protocol::emcy_code::kErrorReset, 0, {});
     }
@@ -294,13 +296,7 @@ class ArmController {
     }
     if (boot_error_.node == 0) {
       boot_error_ = *e;
-      od_.publish(slots_.boot_node, e->node);
-      od_.publish(slots_.boot_code, static_cast<std::uint8_t>(e->code));
-      od_.publish(slots_.boot_object,
-                  (std::uint32_t{e->index} << 16U) | (std::uint32_t{e->sub} << 8U));
-      od_.publish(slots_.boot_expected, e->expected);
-      od_.publish(slots_.boot_read, e->read);
-      od_.publish(slots_.boot_abort, e->abort_code);
+      publish_boot_error(od_, slots_, *e);
     }
     latch(ArmFault::kBoardBoot, e->node, static_cast<std::uint16_t>(e->code));
   }
@@ -328,6 +324,9 @@ class ArmController {
     send_emcy(e.code, e.error_register,
               {static_cast<std::uint8_t>(f), joint, static_cast<std::uint8_t>(joint_code & 0xFFU),
                static_cast<std::uint8_t>(joint_code >> 8U), 0});
+    if (const auto cmd = error_behaviour(f, config_.communication_error, nmt_.state())) {
+      nmt_.on_frame(protocol::nmt_command_frame(*cmd, config_.node_id));  // 0x1029:01
+    }
   }
   void send_emcy(std::uint16_t code, std::uint8_t reg, const std::array<std::uint8_t, 5>& vendor) {
     protocol::Emergency e;
@@ -335,7 +334,9 @@ class ArmController {
     e.code = code;
     e.error_register = reg;
     e.vendor = vendor;
-    send(protocol::emcy_frame(e));
+    if (nmt_.emcy_allowed()) {
+      send(protocol::emcy_frame(e));
+    }
   }
   void publish_counters() {
     od_.publish(slots_.control_steps, counters_.control_steps);

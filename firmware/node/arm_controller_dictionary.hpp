@@ -39,6 +39,7 @@ inline constexpr std::uint16_t kCobIdEmcy = 0x1014;
 inline constexpr std::uint16_t kConsumerHeartbeat = 0x1016;
 inline constexpr std::uint16_t kProducerHeartbeat = 0x1017;
 inline constexpr std::uint16_t kIdentity = 0x1018;
+inline constexpr std::uint16_t kErrorBehaviour = 0x1029;  // sub 1: communication error
 inline constexpr std::uint16_t kNmtStartup = 0x1F80;
 inline constexpr std::uint16_t kArmFault = 0x2000;      // ArmFault, 0 none
 inline constexpr std::uint16_t kControlSteps = 0x2001;  // control steps run
@@ -81,6 +82,8 @@ inline constexpr OdKey<std::uint32_t> kVendorId{acod::kIdentity, 1};
 inline constexpr OdKey<std::uint32_t> kProductCode{acod::kIdentity, 2};
 inline constexpr OdKey<std::uint32_t> kRevisionNumber{acod::kIdentity, 3};
 inline constexpr OdKey<std::uint32_t> kSerialNumber{acod::kIdentity, 4};
+inline constexpr OdKey<std::uint8_t> kErrorBehaviourEntries{acod::kErrorBehaviour, 0};
+inline constexpr OdKey<std::uint8_t> kCommunicationError{acod::kErrorBehaviour, 1};
 inline constexpr OdKey<std::uint32_t> kNmtStartup{acod::kNmtStartup};
 inline constexpr OdKey<std::uint8_t> kArmFault{acod::kArmFault};
 inline constexpr OdKey<std::uint32_t> kControlSteps{acod::kControlSteps};
@@ -120,6 +123,7 @@ struct ArmControllerTable {
   std::array<std::uint8_t, kArmMaxJoints> joint_nodes{0x11, 0x12, 0x13};
   std::array<BoardIdentity, kArmMaxJoints> identity{};
   bool configure_boards = true;
+  std::uint8_t communication_error = 1;  // 0x1029:01: no state change
 };
 
 inline constexpr std::size_t kIdentityChecks = 5;  // 0x1F84-0x1F88
@@ -213,6 +217,9 @@ constexpr void arm_controller_objects(const ArmControllerTable& v, std::uint8_t 
   row("Product code", acentry::kProductCode, kReadOnly, v.product_code);
   row("Revision number", acentry::kRevisionNumber, kReadOnly, v.revision);
   row("Serial number", acentry::kSerialNumber, kReadOnly, v.serial);
+  row.object("Error behaviour", acod::kErrorBehaviour, OdObject::kArray);
+  row("Highest sub-index supported", acentry::kErrorBehaviourEntries, kConst, 1, 1, 1);
+  row("Communication error", acentry::kCommunicationError, kReadOnly, 0, 2, v.communication_error);
   arm_controller_identity_objects(v, row);
   row("NMT startup", acentry::kNmtStartup, kConst, acod::kNmtMaster);
   row("Arm fault (0 none)", acentry::kArmFault, kReadOnly, 0, 7, 0);
@@ -290,6 +297,17 @@ struct ArmControllerSlots {
   protocol::OdSlot<std::uint32_t> boot_read;
   protocol::OdSlot<std::uint32_t> boot_abort;
 };
+
+// A board's boot error into 0x2006.
+inline void publish_boot_error(ArmControllerDictionary& d, const ArmControllerSlots& s,
+                               const BootError& e) {
+  d.publish(s.boot_node, e.node);
+  d.publish(s.boot_code, static_cast<std::uint8_t>(e.code));
+  d.publish(s.boot_object, (std::uint32_t{e.index} << 16U) | (std::uint32_t{e.sub} << 8U));
+  d.publish(s.boot_expected, e.expected);
+  d.publish(s.boot_read, e.read);
+  d.publish(s.boot_abort, e.abort_code);
+}
 
 inline ArmControllerSlots find_arm_controller_slots(const ArmControllerDictionary& d) {
   ArmControllerSlots s;

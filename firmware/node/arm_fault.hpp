@@ -5,8 +5,10 @@
 #pragma once
 
 #include "firmware/protocol/emcy.hpp"
+#include "firmware/protocol/nmt.hpp"
 
 #include <cstdint>
+#include <optional>
 
 namespace antsm::node {
 
@@ -46,6 +48,23 @@ constexpr ArmEmcy arm_controller_emcy(ArmFault f) {
       return {0xFF03, kGeneric | kManufacturer};
   }
   return {0xFF00, kGeneric};
+}
+
+// The NMT state change of 0x1029:01 (`behaviour`: 0 pre-operational, 1 none, 2 stopped) on
+// fault f: only for communication errors (the faults whose EMCY sets the communication bit
+// of the error register), and pre-operational only from operational (CiA 301 7.5.2.32).
+constexpr std::optional<protocol::NmtCommand> error_behaviour(ArmFault f, std::uint8_t behaviour,
+                                                              protocol::NmtState now) {
+  if ((arm_controller_emcy(f).error_register & protocol::error_register::kCommunication) == 0) {
+    return std::nullopt;
+  }
+  if (behaviour == 0 && now == protocol::NmtState::kOperational) {
+    return protocol::NmtCommand::kEnterPreOperational;
+  }
+  if (behaviour == 2 && now != protocol::NmtState::kStopped) {
+    return protocol::NmtCommand::kStop;
+  }
+  return std::nullopt;
 }
 
 }  // namespace antsm::node

@@ -322,6 +322,8 @@ EdsDevice arm_controller_device() {
       "0x1018:01-04 against 0x1F84-0x1F88 (sub-index = the board's node-ID, 0 = not",
       "compared), 0x6076 and 0x608F against its ratings, and with 0x2007 = 1 the boards' PDO",
       "configuration written; the first failure is kept in 0x2006 (error letter of CiA 302-2).",
+      "0x1029:1 on a communication error: 1 stay operational, 0 pre-operational (no command",
+      "PDO), 2 stopped (heartbeat only); reset() makes it operational again.",
       "0x1003:0 accepts only 0. 0x2000 is the latched ArmFault (firmware/node/arm_fault.hpp),",
       "each also sent as EMCY: 0xFF01 joint EMCY, 0xFF02 joint fault state, 0x8130 heartbeat",
       "lost or joint rebooted, 0x8250 stale feedback, 0x6100 non-finite command, 0xFF03 board",

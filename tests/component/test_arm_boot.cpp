@@ -300,6 +300,102 @@ TEST_F(BoardBoot, AJointNodeIdTwiceStartsNoBoard) {
   }
 }
 
+// 0x1029:01 on a communication error (here a board that falls silent: stale feedback).
+std::size_t first_index(const std::vector<hal::Frame>& w, std::uint32_t id) {
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (w[i].id == id) {
+      return i;
+    }
+  }
+  return w.size();
+}
+std::size_t count_after(const std::vector<hal::Frame>& w, std::size_t from, std::uint32_t id) {
+  std::size_t n = 0;
+  for (std::size_t i = from; i < w.size(); ++i) {
+    n += w[i].id == id ? 1U : 0U;
+  }
+  return n;
+}
+bool heartbeats_after_are(const std::vector<hal::Frame>& w, std::size_t from, std::uint8_t state) {
+  std::size_t n = 0;
+  for (std::size_t i = from; i < w.size(); ++i) {
+    if (w[i].id == protocol::kCobHeartbeat + 1) {
+      ++n;
+      if (w[i].data[0] != state) {
+        return false;
+      }
+    }
+  }
+  return n >= 2;
+}
+
+TEST_F(BoardBoot, OnACommunicationErrorPreOperationalStopsTheCommandsNotSync) {
+  config.communication_error = od::kErrorToPreOperational;
+  start();
+  periods(60);
+  ASSERT_TRUE(arm->all_enabled());
+  alive[1] = false;  // board 0x12 hears and answers nothing from now on
+  periods(250);
+  EXPECT_EQ(arm->fault(), ArmFault::kStaleFeedback);
+  const std::size_t emcy = first_index(wire, protocol::kCobEmcy + 1);
+  ASSERT_LT(emcy, wire.size());
+  EXPECT_EQ(count_after(wire, emcy, arm->command_cob_id()), 0U);  // the boards' watchdogs act
+  EXPECT_GT(count_after(wire, emcy, protocol::kCobSync), 200U);
+  EXPECT_TRUE(heartbeats_after_are(wire, emcy, 0x7F));
+  arm->on_frame(protocol::SdoServer::upload_request(1, 0x1029, 1), now);  // still answered
+  periods(1);
+  EXPECT_EQ(count_after(wire, emcy, protocol::kCobSdoTx + 1), 1U);
+  alive[1] = true;
+  periods(150);  // its heartbeat is heard again (a lost one would latch again at once)
+  arm->reset();
+  const std::size_t after_reset = wire.size();
+  periods(250);
+  EXPECT_TRUE(heartbeats_after_are(wire, after_reset, 0x05));
+  EXPECT_GT(count_after(wire, after_reset, arm->command_cob_id()), 200U);
+}
+
+TEST_F(BoardBoot, OnACommunicationErrorStoppedLeavesOnlyTheHeartbeat) {
+  config.communication_error = od::kErrorToStopped;
+  start();
+  periods(60);
+  ASSERT_TRUE(arm->all_enabled());
+  alive[1] = false;
+  periods(250);
+  EXPECT_EQ(arm->fault(), ArmFault::kStaleFeedback);
+  const std::size_t emcy = first_index(wire, protocol::kCobEmcy + 1);
+  ASSERT_LT(emcy, wire.size());
+  EXPECT_EQ(count_after(wire, emcy, arm->command_cob_id()), 0U);
+  EXPECT_EQ(count_after(wire, emcy + 1, protocol::kCobSync), 0U);
+  EXPECT_TRUE(heartbeats_after_are(wire, emcy, 0x04));
+  arm->on_frame(protocol::SdoServer::upload_request(1, 0x1000, 0), now);  // no SDO in stopped
+  periods(1);
+  EXPECT_EQ(count_after(wire, emcy, protocol::kCobSdoTx + 1), 0U);
+  alive[1] = true;
+  periods(150);  // its heartbeat is heard again (a lost one would latch again at once)
+  arm->reset();
+  const std::size_t after_reset = wire.size();
+  periods(250);
+  EXPECT_TRUE(heartbeats_after_are(wire, after_reset, 0x05));
+  EXPECT_GT(count_after(wire, after_reset, protocol::kCobSync), 200U);
+}
+
+TEST(ArmErrorBehaviour, OnlyCommunicationFaultsChangeTheState) {
+  using protocol::NmtCommand;
+  using protocol::NmtState;
+  EXPECT_EQ(error_behaviour(ArmFault::kHeartbeatLost, 0, NmtState::kOperational),
+            NmtCommand::kEnterPreOperational);
+  EXPECT_EQ(error_behaviour(ArmFault::kJointRebooted, 2, NmtState::kOperational),
+            NmtCommand::kStop);
+  EXPECT_EQ(error_behaviour(ArmFault::kStaleFeedback, 2, NmtState::kPreOperational),
+            NmtCommand::kStop);
+  EXPECT_FALSE(
+      error_behaviour(ArmFault::kStaleFeedback, 0, NmtState::kStopped));  // not from stopped
+  EXPECT_FALSE(error_behaviour(ArmFault::kStaleFeedback, 1, NmtState::kOperational));
+  EXPECT_FALSE(error_behaviour(ArmFault::kJointEmergency, 2, NmtState::kOperational));
+  EXPECT_FALSE(error_behaviour(ArmFault::kNonFiniteCommand, 0, NmtState::kOperational));
+  EXPECT_FALSE(error_behaviour(ArmFault::kBoardBoot, 2, NmtState::kOperational));
+}
+
 TEST(BoardBootReport, TheSilNamesTheBoardTheObjectAndBothValues) {
   EXPECT_EQ(sil::describe(BootError{}), "");
   EXPECT_EQ(sil::describe(
