@@ -8,7 +8,9 @@
 //  2. check the ratings the controller scales its numbers by: 0x6076 against its rated
 //     torque, 0x608F:01/02 against its encoder increments per one revolution (error R, this
 //     project's: a torque in per mille of another rating would be a wrong torque);
-//  3. configure, when the controller's table says so: read 0x1006, write the command
+//  3. configure, when the controller's table says so (otherwise verify that the board
+//     already has the command PDO's COB-ID 0x1400:01 and its slot 0x2124, error J): read
+//     0x1006, write the command
 //     watchdog 0x1400:05 and the SYNC period 0x1006 in the order the board's rule lets
 //     through from the period it had, disable the command RPDO (0x1400:01 bit 31), write
 //     its mapping for the board's slot (0x1600:00 = 0, :01-:04, :00 = 4), its transmission
@@ -17,14 +19,14 @@
 //  4. NMT start.
 // A board that fails is not started and the error is kept (BootError: node, code, object,
 // expected and read value, abort code) for the controller to report; retry() lets a failed
-// or rebooted board boot again at its next heartbeat. A board heard operational or stopped that
-// this controller has not booted is sent NMT reset communication (CiA 302-2's "reset communication
-// allowed"), so no board runs unidentified. The boards boot in parallel, each over its own SDO
-// client.
+// board boot again at its next heartbeat, and a board that reboots is identified again at
+// once. A board heard operational or stopped that this controller has not booted (or is
+// booting) is sent NMT reset communication (CiA 302-2's "reset communication allowed"), so
+// no board runs unidentified. A board not heard within the boot time is error B. The boards
+// boot in parallel, each over its own SDO client. The steps: arm_boot_plan.hpp.
 #pragma once
 
-#include "firmware/node/joint_board_access.hpp"
-#include "firmware/node/joint_board_dictionary.hpp"
+#include "firmware/node/arm_boot_plan.hpp"
 #include "firmware/protocol/nmt.hpp"
 #include "firmware/protocol/sdo_client.hpp"
 
@@ -36,142 +38,6 @@
 
 namespace antsm::node {
 
-// What the controller expects of a board (0x1F84-0x1F88 of CiA 302; 0: not compared).
-struct BoardIdentity {
-  std::uint32_t device_type = od::kDeviceTypeServoDrive;
-  std::uint32_t vendor_id = 0;
-  std::uint32_t product_code = JointBoardDefaults{}.product_code;
-  std::uint32_t revision = 0;
-  std::uint32_t serial = 0;
-};
-
-// CiA 302-2 boot error codes (R is this project's: a rating differs).
-enum class BootErrorCode : std::uint8_t {
-  kNone = 0,
-  kNoResponse = 'B',
-  kDeviceType = 'C',
-  kVendor = 'D',
-  kConfiguration = 'J',
-  kProductCode = 'M',
-  kRevision = 'N',
-  kSerial = 'O',
-  kRating = 'R',
-};
-
-struct BootError {
-  std::uint8_t node = 0;
-  BootErrorCode code = BootErrorCode::kNone;
-  std::uint16_t index = 0;
-  std::uint8_t sub = 0;
-  std::uint32_t expected = 0;    // the value compared with, or the value written
-  std::uint32_t read = 0;        // the board's value (a failed comparison)
-  std::uint32_t abort_code = 0;  // the SDO abort (a failed transfer), 0 otherwise
-};
-
-// One board's part of the controller's table.
-struct BoardBootPlan {
-  std::uint8_t node = 0;
-  BoardIdentity identity{};
-  std::uint32_t rated_torque_mnm = 0;
-  std::uint32_t encoder_increments = 0;
-  bool configure = false;
-  std::uint8_t slot = 0;
-  std::uint32_t command_cob_id = 0;
-  std::uint8_t rpdo_transmission = od::kTransmissionSynchronous;
-  std::uint32_t period_us = 1000;
-  std::uint16_t heartbeat_ms = 100;
-  std::uint8_t watchdog_periods = 3;
-};
-
-struct BootOp {
-  bool upload = true;
-  std::uint16_t index = 0;
-  std::uint8_t sub = 0;
-  std::uint32_t value = 0;  // written, or expected (check)
-  std::uint8_t bytes = 4;
-  bool check = false;
-  BootErrorCode code = BootErrorCode::kConfiguration;
-};
-
-inline constexpr std::size_t kBootSteps = 22;
-
-// Step `s` of a board's boot (nullopt: skipped). `cycle_read` is the board's 0x1006 as read
-// at step 8.
-constexpr std::optional<BootOp> board_boot_op(const BoardBootPlan& p, std::size_t s,
-                                              std::uint32_t cycle_read) {
-  using enum BootErrorCode;
-  const auto read = [](std::uint16_t i, std::uint8_t sub, std::uint32_t want, BootErrorCode c) {
-    return std::optional<BootOp>{BootOp{true, i, sub, want, 4, want != 0 || c == kRating, c}};
-  };
-  const auto write = [](std::uint16_t i, std::uint8_t sub, std::uint32_t v, std::uint8_t bytes) {
-    return std::optional<BootOp>{BootOp{false, i, sub, v, bytes, false, kConfiguration}};
-  };
-  const std::uint16_t timer = rpdo_event_timer_ms(p.watchdog_periods, p.period_us);
-  // The board checks a new period against its timer and a new timer against its period.
-  const bool timer_first = watchdog_from_event_timer(timer, cycle_read).result == OdResult::kOk;
-  switch (s) {
-    case 0:
-      return read(od::kDeviceType, 0, p.identity.device_type, kDeviceType);
-    case 1:
-      return p.identity.vendor_id != 0 ? read(od::kIdentity, 1, p.identity.vendor_id, kVendor)
-                                       : std::nullopt;
-    case 2:
-      return p.identity.product_code != 0
-                 ? read(od::kIdentity, 2, p.identity.product_code, kProductCode)
-                 : std::nullopt;
-    case 3:
-      return p.identity.revision != 0 ? read(od::kIdentity, 3, p.identity.revision, kRevision)
-                                      : std::nullopt;
-    case 4:
-      return p.identity.serial != 0 ? read(od::kIdentity, 4, p.identity.serial, kSerial)
-                                    : std::nullopt;
-    case 5:
-      return read(od::kRatedTorque, 0, p.rated_torque_mnm, kRating);
-    case 6:
-      return read(od::kEncoderResolution, 1, p.encoder_increments, kRating);
-    case 7:
-      return read(od::kEncoderResolution, 2, 1, kRating);
-    default:
-      break;
-  }
-  if (!p.configure) {
-    return std::nullopt;
-  }
-  switch (s) {
-    case 8:
-      return std::optional<BootOp>{BootOp{true, od::kCyclePeriod, 0, 0, 4, false, kConfiguration}};
-    case 9:
-      return timer_first ? write(od::kRpdo1Communication, 5, timer, 2)
-                         : write(od::kCyclePeriod, 0, p.period_us, 4);
-    case 10:
-      return timer_first ? write(od::kCyclePeriod, 0, p.period_us, 4)
-                         : write(od::kRpdo1Communication, 5, timer, 2);
-    case 11:
-      return write(od::kRpdo1Communication, 1, od::kCobInvalid | p.command_cob_id, 4);
-    case 12:
-      return write(od::kRpdo1Mapping, 0, 0, 1);
-    case 13:
-    case 14:
-    case 15:
-    case 16: {
-      const auto sub = static_cast<std::uint8_t>(s - 12);
-      return write(od::kRpdo1Mapping, sub, rpdo1_default_map(p.slot, sub), 4);
-    }
-    case 17:
-      return write(od::kRpdo1Mapping, 0, kRpdo1MappedObjects, 1);
-    case 18:
-      return write(od::kRpdo1Communication, 2, p.rpdo_transmission, 1);
-    case 19:
-      return write(od::kRpdo1Communication, 1, p.command_cob_id, 4);
-    case 20:
-      return write(od::kTpdo1Communication, 2, 1, 1);
-    case 21:
-      return write(od::kProducerHeartbeat, 0, p.heartbeat_ms, 2);
-    default:
-      return std::nullopt;
-  }
-}
-
 enum class BoardBootState : std::uint8_t { kWaiting, kBooting, kStarting, kStarted, kFailed };
 
 template <int N>
@@ -179,18 +45,21 @@ class ArmBoot {
  public:
   static constexpr auto kBoards = static_cast<std::size_t>(N);
 
-  ArmBoot(const std::array<BoardBootPlan, kBoards>& plans, TimeNs sdo_timeout_ns)
-      : plans_(plans), timeout_ns_(sdo_timeout_ns) {
-    restart();
+  // boot_time_ns: how long a board may stay unheard before it is error B (CiA 302 0x1F89).
+  ArmBoot(const std::array<BoardBootPlan, kBoards>& plans, TimeNs sdo_timeout_ns,
+          TimeNs boot_time_ns)
+      : plans_(plans), timeout_ns_(sdo_timeout_ns), boot_time_ns_(boot_time_ns) {
+    restart(0);
   }
 
   // Power-on of the controller: every board waits for its boot-up or a heartbeat.
-  void restart() {
+  void restart(TimeNs now) {
     for (Board& b : boards_) {
       b = Board{};
       b.client = protocol::SdoClient(timeout_ns_);
     }
     error_.reset();
+    arm_deadline(now);
   }
 
   // Board k reported NMT state `s` (boot-up or heartbeat). Send: bool(const CanFrame&).
@@ -199,18 +68,23 @@ class ArmBoot {
     using protocol::NmtState;
     Board& b = boards_[k];
     const bool boot_up = s == NmtState::kInitialising;
-    if (boot_up && (b.state == BoardBootState::kBooting || b.state == BoardBootState::kStarting)) {
-      forget(b);  // rebooted while booted: it forgot the transfer too; begin again
+    const bool running = s == NmtState::kOperational || s == NmtState::kStopped;
+    if (boot_up && b.state != BoardBootState::kWaiting && b.state != BoardBootState::kFailed) {
+      forget(b);  // rebooted: it forgot its transfer and its set-up; identify it again
     }
     b.last = s;
-    if (b.state == BoardBootState::kWaiting) {
-      if (boot_up || s == NmtState::kPreOperational) {
-        b.state = BoardBootState::kBooting;
-        advance(k, now, send);
-      } else {  // running, but not booted by this controller
-        send(
-            protocol::nmt_command_frame(protocol::NmtCommand::kResetCommunication, plans_[k].node));
+    if (running && (b.state == BoardBootState::kWaiting || b.state == BoardBootState::kBooting ||
+                    b.state == BoardBootState::kFailed)) {
+      // Running, but not (yet) booted by this controller: back to its boot-up.
+      if (b.state == BoardBootState::kBooting) {
+        forget(b);
       }
+      send(protocol::nmt_command_frame(protocol::NmtCommand::kResetCommunication, plans_[k].node));
+      return;
+    }
+    if (b.state == BoardBootState::kWaiting && (boot_up || s == NmtState::kPreOperational)) {
+      b.state = BoardBootState::kBooting;
+      advance(k, now, send);
     }
   }
 
@@ -227,6 +101,16 @@ class ArmBoot {
   // The SDO timeouts and what could not be sent before; call every period.
   template <typename Send>
   void tick(TimeNs now, Send&& send) {
+    if (deadline_armed_ && now - since_ > boot_time_ns_) {
+      deadline_armed_ = false;
+      for (std::size_t k = 0; k < kBoards; ++k) {
+        if (boards_[k].state == BoardBootState::kWaiting) {  // never heard
+          fail(boards_[k],
+               BootError{plans_[k].node, BootErrorCode::kNoResponse, od::kDeviceType, 0,
+                         plans_[k].identity.device_type, 0, protocol::sdo_abort::kTimeout});
+        }
+      }
+    }
     for (std::size_t k = 0; k < kBoards; ++k) {
       if (const auto a = boards_[k].client.poll(now)) {
         send(*a);
@@ -247,15 +131,16 @@ class ArmBoot {
     error_.reset();
     return e;
   }
-  // Boards that failed, and started boards that have since rebooted or left operational,
-  // boot again at their next heartbeat (the operator cleared the fault).
-  void retry() {
+  // Boards that failed, and started boards that have since left operational, boot again at
+  // their next heartbeat, within a new boot time (the operator cleared the fault).
+  void retry(TimeNs now) {
     for (Board& b : boards_) {
       if (b.state == BoardBootState::kFailed ||
           (b.state == BoardBootState::kStarted && b.last != protocol::NmtState::kOperational)) {
         forget(b);
       }
     }
+    arm_deadline(now);
   }
 
  private:
@@ -267,6 +152,12 @@ class ArmBoot {
     BootOp op{};                                                  // the step's transfer in progress
     protocol::NmtState last = protocol::NmtState::kInitialising;  // as last reported
   };
+
+  void arm_deadline(TimeNs now) {
+    since_ = now;
+    deadline_armed_ = std::ranges::any_of(
+        boards_, [](const Board& b) { return b.state == BoardBootState::kWaiting; });
+  }
 
   static void forget(Board& b) {
     b.client.abandon();
@@ -354,6 +245,9 @@ class ArmBoot {
 
   std::array<BoardBootPlan, kBoards> plans_;
   TimeNs timeout_ns_;
+  TimeNs boot_time_ns_;
+  TimeNs since_ = 0;
+  bool deadline_armed_ = false;
   std::array<Board, kBoards> boards_{};
   std::optional<BootError> error_;
 };

@@ -28,6 +28,7 @@
 #include "firmware/node/arm_controller_dictionary.hpp"
 #include "firmware/node/arm_enable.hpp"
 #include "firmware/node/arm_fault.hpp"
+#include "firmware/node/arm_joints.hpp"
 #include "firmware/node/arm_role.hpp"
 #include "firmware/protocol/cia402_power.hpp"
 #include "firmware/protocol/cob_id.hpp"
@@ -41,7 +42,6 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
-#include <numbers>
 
 namespace antsm::node {
 
@@ -58,7 +58,9 @@ class ArmController {
         sdo_(c.node_id),
         od_(sealed_arm_controller_dictionary(arm_controller_table_of(c), c.node_id)),
         slots_(find_arm_controller_slots(od_)),
-        boot_(boot_plans(c), static_cast<TimeNs>(c.sdo_timeout_ms) * 1'000'000) {
+        boot_(boot_plans(c), static_cast<TimeNs>(c.sdo_timeout_ms) * 1'000'000,
+              static_cast<TimeNs>(c.boot_time_ms) * 1'000'000),
+        joints_(c.counts_per_rev) {
     for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
       consumer_.configure(
           k, (static_cast<std::uint32_t>(c.joint_nodes[k]) << 16U) | c.joint_heartbeat_timeout_ms);
@@ -73,10 +75,9 @@ class ArmController {
     producer_.due(now);
     next_sync_ = now;
     fault_ = ArmFault::kNone;
-    for (auto& j : joints_) {
-      j = Joint{};
-    }
-    boot_.restart();
+    joints_.forget_all();
+    boot_.restart(now);
+    now_ = now;
     boot_error_ = {};
     running_ = false;
     if (!od_.ok()) {  // a joint node-ID twice: no board is started
@@ -93,10 +94,12 @@ class ArmController {
       send(*a);
     }
     consumer_.check(now);
-    if (od_.ok()) {
+    now_ = now;
+    if (od_.ok() && nmt_.state() != protocol::NmtState::kStopped) {
       boot_.tick(now, sender());
       take_boot_error();
     }
+    drop_unstarted();
     for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
       if (consumer_.status(config_.joint_nodes[k]) == protocol::PeerStatus::kLost) {
         latch(ArmFault::kHeartbeatLost);  // persists: re-latched after a reset while lost
@@ -121,8 +124,10 @@ class ArmController {
 
   void on_frame(const hal::Frame& f, TimeNs now) {
     if (!f.extended && !f.remote && f.id == protocol::kCobSdoRx + config_.node_id) {
-      const auto r = sdo_.handle(f, od_, ArmControllerAccess{&od_, &slots_}, now);
-      if (r && nmt_.sdo_allowed()) {
+      if (!nmt_.sdo_allowed()) {
+        return;  // stopped: no SDO
+      }
+      if (const auto r = sdo_.handle(f, od_, ArmControllerAccess{&od_, &slots_}, now)) {
         send(*r);
       }
       return;
@@ -132,7 +137,6 @@ class ArmController {
     if (k < 0) {
       return;
     }
-    Joint& j = joints_[static_cast<std::size_t>(k)];
     // A board's process data and EMCY count once this controller has started it: before,
     // the boot resets and identifies it, and no torque is commanded.
     const bool started = boot_.started(static_cast<std::size_t>(k));
@@ -141,7 +145,7 @@ class ArmController {
         on_heartbeat(static_cast<std::size_t>(k), f, now);
         return;
       case protocol::CobKind::kSdoTx:
-        if (od_.ok()) {
+        if (od_.ok() && nmt_.state() != protocol::NmtState::kStopped) {
           boot_.on_sdo(static_cast<std::size_t>(k), f, now, sender());
           take_boot_error();
         }
@@ -151,9 +155,7 @@ class ArmController {
           return;
         }
         if (const auto fb = protocol::decode_feedback(f, c.node)) {
-          j.feedback = *fb;
-          j.fresh_period = period_;
-          j.has_feedback = true;
+          joints_.on_feedback(static_cast<std::size_t>(k), *fb, period_);
           const auto s = protocol::decode_state(fb->statusword);
           if (s == protocol::PowerState::kFault ||
               s == protocol::PowerState::kFaultReactionActive) {
@@ -176,29 +178,10 @@ class ArmController {
   }
 
   // True once every joint has reported feedback for the current period.
-  bool feedback_complete() const {
-    return std::ranges::all_of(
-        joints_, [this](const Joint& j) { return j.has_feedback && j.fresh_period == period_; });
-  }
-
+  bool feedback_complete() const { return joints_.complete(period_); }
   // The joint state of the latest feedback (rad, rad/s).
-  Vec<double, N> joint_angles() const {
-    Vec<double, N> q;
-    for (int k = 0; k < N; ++k) {
-      const auto uk = static_cast<std::size_t>(k);
-      q(k) = static_cast<double>(joints_[uk].feedback.position_counts) * 2.0 * std::numbers::pi /
-             config_.counts_per_rev[uk];
-    }
-    return q;
-  }
-  Vec<double, N> joint_velocities() const {
-    Vec<double, N> qd;
-    for (int k = 0; k < N; ++k) {
-      qd(k) = protocol::from_velocity_units<double>(
-          joints_[static_cast<std::size_t>(k)].feedback.velocity_mrad_s);
-    }
-    return qd;
-  }
+  Vec<double, N> joint_angles() const { return joints_.angles(); }
+  Vec<double, N> joint_velocities() const { return joints_.velocities(); }
 
   // One control period: the role on the collected joint state, then the command PDO.
   // Returns the torques commanded (zero when faulted or not enabled).
@@ -239,7 +222,8 @@ class ArmController {
     if (fault_ != ArmFault::kNone) {
       send_emcy(protocol::emcy_code::kErrorReset, 0, {});
     }
-    boot_.retry();
+    boot_.retry(now_);
+    drop_unstarted();
     fault_ = ArmFault::kNone;
     od_.publish(slots_.fault, std::uint8_t{0});
     od_.publish(slots_.error_register, std::uint8_t{0});
@@ -248,12 +232,7 @@ class ArmController {
   ArmFault fault() const { return fault_; }
   const protocol::Emergency& last_emcy() const { return last_emcy_; }
   const ArmControllerCounters& counters() const { return counters_; }
-  bool all_enabled() const {
-    return std::ranges::all_of(joints_, [](const Joint& j) {
-      return j.has_feedback && protocol::decode_state(j.feedback.statusword) ==
-                                   protocol::PowerState::kOperationEnabled;
-    });
-  }
+  bool all_enabled() const { return joints_.all_enabled(); }
   std::uint32_t command_cob_id() const { return protocol::kCobRpdo1 + config_.node_id; }
   const ArmControllerDictionary& dictionary() const { return od_; }
   // The first boot error of a board since power-on (node 0: none).
@@ -261,12 +240,6 @@ class ArmController {
   BoardBootState board_state(std::size_t k) const { return boot_.state(k); }
 
  private:
-  struct Joint {
-    protocol::JointFeedback feedback{};
-    std::uint32_t fresh_period = 0;
-    bool has_feedback = false;
-  };
-
   void on_heartbeat(std::size_t k, const hal::Frame& f, TimeNs now) {
     const auto h = protocol::decode_heartbeat(f);
     if (!h) {
@@ -275,12 +248,19 @@ class ArmController {
     if (consumer_.on_heartbeat(*h, now).rebooted && boot_.started(k)) {
       latch(ArmFault::kJointRebooted);
     }
-    if (h->state == protocol::NmtState::kInitialising) {
-      joints_[k] = Joint{};  // what it reported before its boot-up is void
-    }
-    if (od_.ok()) {
+    if (od_.ok() && nmt_.state() != protocol::NmtState::kStopped) {
       boot_.on_state(k, h->state, now, sender());
       take_boot_error();
+    }
+    drop_unstarted();
+  }
+
+  // What a board not started by this controller reported is void (its state, its angles).
+  void drop_unstarted() {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
+      if (!boot_.started(k)) {
+        joints_.forget(k);
+      }
     }
   }
 
@@ -314,6 +294,7 @@ class ArmController {
   // node-ID and EMCY code in the manufacturer bytes when a joint is the cause).
   void latch(ArmFault f, std::uint8_t joint = 0, std::uint16_t joint_code = 0) {
     if (fault_ != ArmFault::kNone) {
+      apply_error_behaviour(f);  // a later communication error still counts (CiA 301 0x1029)
       return;
     }
     fault_ = f;
@@ -324,8 +305,15 @@ class ArmController {
     send_emcy(e.code, e.error_register,
               {static_cast<std::uint8_t>(f), joint, static_cast<std::uint8_t>(joint_code & 0xFFU),
                static_cast<std::uint8_t>(joint_code >> 8U), 0});
+    apply_error_behaviour(f);
+  }
+  // 0x1029:01: before the command PDO stops, one last command with the quick stop.
+  void apply_error_behaviour(ArmFault f) {
     if (const auto cmd = error_behaviour(f, config_.communication_error, nmt_.state())) {
-      nmt_.on_frame(protocol::nmt_command_frame(*cmd, config_.node_id));  // 0x1029:01
+      if (running_ && nmt_.pdo_allowed()) {
+        send_command(Vec<double, N>::Zero());
+      }
+      nmt_.on_frame(protocol::nmt_command_frame(*cmd, config_.node_id));
     }
   }
   void send_emcy(std::uint16_t code, std::uint8_t reg, const std::array<std::uint8_t, 5>& vendor) {
@@ -345,12 +333,7 @@ class ArmController {
   }
 
   std::uint16_t controlword() const {
-    std::array<protocol::PowerState, static_cast<std::size_t>(N)> states{};
-    for (std::size_t k = 0; k < states.size(); ++k) {
-      states[k] = joints_[k].has_feedback ? protocol::decode_state(joints_[k].feedback.statusword)
-                                          : protocol::PowerState::kNotReadyToSwitchOn;
-    }
-    return arm_controlword(fault_ != ArmFault::kNone, toggle_reset_, states);
+    return arm_controlword(fault_ != ArmFault::kNone, toggle_reset_, joints_.states());
   }
 
   void send_command(const Vec<double, N>& tau) {
@@ -385,7 +368,7 @@ class ArmController {
   BootError boot_error_{};
   protocol::HeartbeatProducer producer_{};
   protocol::HeartbeatConsumer<8> consumer_{};
-  std::array<Joint, static_cast<std::size_t>(N)> joints_{};
+  ArmJoints<N> joints_;
   protocol::Emergency last_emcy_{};
   ArmControllerCounters counters_{};
   ArmFault fault_ = ArmFault::kNone;
@@ -393,7 +376,9 @@ class ArmController {
   TimeNs period_start_ = 0;
   std::uint32_t period_ = 0;
   bool toggle_reset_ = false;
-  bool running_ = false;  // every board has been started once: SYNC and commands flow
+  bool running_ = false;
+  TimeNs now_ = 0;  // of the last tick, for reset()  // every board has been started once: SYNC and
+                    // commands flow
 };
 
 }  // namespace antsm::node

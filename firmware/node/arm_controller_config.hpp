@@ -38,6 +38,7 @@ struct ArmControllerConfig {
   std::uint8_t board_watchdog_periods = 3;
   std::uint16_t board_heartbeat_ms = 100;
   std::uint16_t sdo_timeout_ms = 50;  // a board's answer to each boot request
+  std::uint32_t boot_time_ms = 5000;  // a board not heard by then is error B (0x1F89)
   // 0x1029:01, what the controller does on a communication error (a board's heartbeat lost
   // or its boot-up unexpected, its feedback PDO missing), after its quick stop: 1 stay
   // operational (the quick stop goes on reaching the healthy boards), 0 pre-operational
@@ -64,6 +65,7 @@ ArmControllerTable arm_controller_table_of(const ArmControllerConfig<N>& c) {
   t.joints = static_cast<std::uint8_t>(N);
   t.configure_boards = c.configure_boards;
   t.communication_error = c.communication_error;
+  t.boot_time_ms = c.boot_time_ms;
   for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
     t.joint_nodes[k] = c.joint_nodes[k];
     t.identity[k] = c.board_identity[k];

@@ -52,6 +52,7 @@ inline constexpr std::uint16_t kConfigureBoards = 0x2007;  // 1: PDO configurati
 // CiA 302 expected identities, sub-index = node-ID: 0x1F84 device type, 0x1F85 vendor,
 // 0x1F86 product code, 0x1F87 revision, 0x1F88 serial number.
 inline constexpr std::uint16_t kDeviceTypeIdentification = 0x1F84;
+inline constexpr std::uint16_t kBootTime = 0x1F89;  // ms
 // No standardised device profile (CiA 301 7.5.2.1: 0x0000 in the low word).
 inline constexpr std::uint32_t kDeviceTypeNoProfile = 0x00000000;
 inline constexpr std::uint32_t kSyncProducer = 1U << 30U;  // 0x1005 bit 30: generates SYNC
@@ -99,6 +100,7 @@ inline constexpr OdKey<std::uint32_t> kBootErrorExpected{acod::kBootError, 4};
 inline constexpr OdKey<std::uint32_t> kBootErrorRead{acod::kBootError, 5};
 inline constexpr OdKey<std::uint32_t> kBootErrorAbort{acod::kBootError, 6};
 inline constexpr OdKey<std::uint8_t> kConfigureBoards{acod::kConfigureBoards};
+inline constexpr OdKey<std::uint32_t> kBootTime{acod::kBootTime};
 // Check c (0 device type .. 4 serial number) of the board with node-ID `node` (0: sub 0).
 constexpr OdKey<std::uint32_t> identity_check(std::size_t c, std::uint8_t node) {
   return OdKey<std::uint32_t>{static_cast<std::uint16_t>(acod::kDeviceTypeIdentification + c),
@@ -124,6 +126,7 @@ struct ArmControllerTable {
   std::array<BoardIdentity, kArmMaxJoints> identity{};
   bool configure_boards = true;
   std::uint8_t communication_error = 1;  // 0x1029:01: no state change
+  std::uint32_t boot_time_ms = 5000;
 };
 
 inline constexpr std::size_t kIdentityChecks = 5;  // 0x1F84-0x1F88
@@ -222,6 +225,7 @@ constexpr void arm_controller_objects(const ArmControllerTable& v, std::uint8_t 
   row("Communication error", acentry::kCommunicationError, kReadOnly, 0, 2, v.communication_error);
   arm_controller_identity_objects(v, row);
   row("NMT startup", acentry::kNmtStartup, kConst, acod::kNmtMaster);
+  row("Boot time (ms)", acentry::kBootTime, kReadOnly, v.boot_time_ms);
   row("Arm fault (0 none)", acentry::kArmFault, kReadOnly, 0, 7, 0);
   row("Control steps", acentry::kControlSteps, kReadOnly, 0);
   row("Loop overruns", acentry::kOverruns, kReadOnly, 0);

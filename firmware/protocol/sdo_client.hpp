@@ -6,13 +6,16 @@
 //   download: 0x2F/0x2B/0x27/0x23 idx sub data -> 0x60 idx sub;
 //   abort:    0x80 idx sub code, either side.
 // What it checks of each response: the server's COB-ID 0x580 + node-ID and DLC 8 (other
-// frames are not its concern: ignored, a wrong DLC counted), the command specifier the step
-// expects (0x05040001), the multiplexer of an initiate response (0x06040043, as CANopenNode's
-// client), the toggle bit of a segment (0x05030000), and a value that fits 4 bytes
-// (0x06070012) and, segmented, the size indicated (0x06070010). Each failure aborts the transfer
-// towards the server with that code; the server's own abort fails it with the server's code; no
-// response within the timeout aborts it with 0x05040000 (poll()). Nothing is allocated; nothing a
-// server sends can make it read or write outside its 4-byte value.
+// frames are not its concern: ignored, a wrong DLC counted); the multiplexer of an initiate
+// response or an abort (another one is a stale answer to a transfer the client gave up, e.g.
+// when the server rebooted: ignored, where CANopenNode's client aborts with 0x06040043; the
+// deadline still runs); the command specifier the step expects (0x05040001), the toggle bit
+// of a segment (0x05030000), and a value that fits 4 bytes
+// (0x06070012: a segmented answer has one segment, since every other carries 7 bytes) and,
+// segmented, at least one byte and the size indicated (0x06070010). Each failure aborts the
+// transfer towards the server with that code; the server's own abort fails it with the server's
+// code; no response within the timeout aborts it with 0x05040000 (poll()). Nothing is allocated;
+// nothing a server sends can make it read or write outside its 4-byte value.
 #pragma once
 
 #include "firmware/math/types.hpp"
@@ -64,7 +67,8 @@ class SdoClient {
 
   // A frame from the bus; returns what the client sends in reply (the next segment request
   // or an abort), if anything.
-  std::optional<CanFrame> on_frame(const CanFrame& f, TimeNs now) {
+  std::optional<CanFrame> on_frame(const CanFrame& f,
+                                   TimeNs /*now: the deadline runs from the request*/) {
     if (state_ != SdoClientState::kBusy || f.extended || f.remote || f.id != kCobSdoTx + server_) {
       return std::nullopt;
     }
@@ -72,8 +76,11 @@ class SdoClient {
       ++counters_.rejected;
       return std::nullopt;
     }
-    last_ns_ = now;
     const auto scs = static_cast<std::uint8_t>(f.data[0] >> 5U);
+    const bool ours = get_le(f.data, 1, 2) == index_ && f.data[3] == sub_;
+    if ((step_ != Step::kUploadSegment || scs == 4) && !ours) {
+      return std::nullopt;  // a stale answer to a transfer given up (the deadline still runs)
+    }
     if (scs == 4) {
       result_.abort_code = get_le(f.data, 4, 4);
       result_.server_aborted = true;
@@ -82,18 +89,17 @@ class SdoClient {
     }
     switch (step_) {
       case Step::kDownload:
-        return scs == 3 ? initiate_answered(f, [this] { return done(); })
-                        : fail(sdo_abort::kCommandSpecifier);
+        return scs == 3 ? done() : fail(sdo_abort::kCommandSpecifier);
       case Step::kUploadInitiate:
-        return scs == 2 ? initiate_answered(f, [&] { return upload_initiated(f); })
-                        : fail(sdo_abort::kCommandSpecifier);
+        return scs == 2 ? upload_initiated(f) : fail(sdo_abort::kCommandSpecifier);
       case Step::kUploadSegment:
         return scs == 0 ? segment(f) : fail(sdo_abort::kCommandSpecifier);
     }
     return std::nullopt;
   }
 
-  // The abort of a transfer the server left unanswered for the timeout.
+  // The abort of a transfer not finished within the timeout of its request (one deadline for
+  // the whole transfer: a server cannot hold it open by answering slowly).
   std::optional<CanFrame> poll(TimeNs now) {
     if (state_ != SdoClientState::kBusy || now - last_ns_ <= timeout_ns_) {
       return std::nullopt;
@@ -123,6 +129,7 @@ class SdoClient {
     last_ns_ = now;
     toggle_ = 0;
     indicated_ = 0;
+    sized_ = false;
     result_ = {};
     state_ = SdoClientState::kBusy;
     ++counters_.transfers;
@@ -138,14 +145,6 @@ class SdoClient {
     return f;
   }
 
-  template <typename Then>
-  std::optional<CanFrame> initiate_answered(const CanFrame& f, Then&& then) {
-    if (get_le(f.data, 1, 2) != index_ || f.data[3] != sub_) {
-      return fail(sdo_abort::kIncompatible);
-    }
-    return then();
-  }
-
   std::optional<CanFrame> upload_initiated(const CanFrame& f) {
     const bool expedited = (f.data[0] & 0x02U) != 0;
     const bool sized = (f.data[0] & 0x01U) != 0;
@@ -158,6 +157,7 @@ class SdoClient {
     if (size > kMaxBytes) {
       return fail(sdo_abort::kLengthTooHigh);
     }
+    sized_ = sized;
     indicated_ = static_cast<std::uint8_t>(size);
     step_ = Step::kUploadSegment;
     return request_segment();
@@ -176,7 +176,9 @@ class SdoClient {
       return fail(sdo_abort::kToggleBit);
     }
     const auto n = static_cast<std::uint8_t>(7U - ((f.data[0] >> 1U) & 0x07U));
-    if (result_.bytes + n > kMaxBytes) {
+    const bool last = (f.data[0] & 0x01U) != 0;
+    // Every segment but the last carries 7 bytes (CiA 301 7.2.4.3.5), more than the 4 held.
+    if (!last || result_.bytes + n > kMaxBytes) {
       return fail(sdo_abort::kLengthTooHigh);
     }
     for (std::uint8_t k = 0; k < n; ++k) {
@@ -184,12 +186,8 @@ class SdoClient {
                        << (8U * static_cast<unsigned>(result_.bytes + k));
     }
     result_.bytes = static_cast<std::uint8_t>(result_.bytes + n);
-    if ((f.data[0] & 0x01U) != 0) {
-      return indicated_ == 0 || indicated_ == result_.bytes ? done()
-                                                            : fail(sdo_abort::kLengthMismatch);
-    }
-    toggle_ ^= 1U;
-    return request_segment();
+    const bool fits = result_.bytes > 0 && (!sized_ || indicated_ == result_.bytes);
+    return fits ? done() : fail(sdo_abort::kLengthMismatch);
   }
 
   std::optional<CanFrame> done() {
@@ -221,7 +219,8 @@ class SdoClient {
   std::uint8_t server_ = 0;
   std::uint8_t sub_ = 0;
   std::uint8_t toggle_ = 0;
-  std::uint8_t indicated_ = 0;  // a segmented upload's indicated size (0: none)
+  std::uint8_t indicated_ = 0;  // a segmented upload's indicated size (sized_)
+  bool sized_ = false;
   Step step_ = Step::kDownload;
   SdoClientState state_ = SdoClientState::kIdle;
 };

@@ -61,8 +61,10 @@ class BoardBoot : public ::testing::Test {
                                                             config.joint_nodes[k], factory[k]);
     }
     arm->boot(0);
-    for (auto& b : boards) {
-      b->boot(0);
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (alive[k]) {  // a board not alive at the start is not powered
+        boards[k]->boot(0);
+      }
     }
   }
 
@@ -206,9 +208,12 @@ TEST_F(BoardBoot, ABoardWithAnotherProductCodeIsRefusedWithTheValues) {
   EXPECT_EQ(emcys[0].vendor[0], static_cast<std::uint8_t>(ArmFault::kBoardBoot));
   EXPECT_EQ(emcys[0].vendor[1], 0x12);
   EXPECT_EQ(emcys[0].vendor[2], 'M');
-  // No torque reaches any motor while the arm is faulted.
-  for (const Joint& j : joints) {
-    EXPECT_EQ(j.torque, 0.0F);
+  // The other boards were started, but no SYNC and no command PDO ever went out.
+  EXPECT_EQ(arm->board_state(0), BoardBootState::kStarted);
+  EXPECT_EQ(arm->board_state(2), BoardBootState::kStarted);
+  for (const hal::Frame& f : wire) {
+    EXPECT_NE(f.id, arm->command_cob_id());
+    EXPECT_NE(f.id, protocol::kCobSync);
   }
 }
 
@@ -272,22 +277,81 @@ TEST_F(BoardBoot, ABoardRunningUnbootedIsResetAndARebootedOneBootsAgainAfterRese
   wire.clear();
   arm->boot(now);
   periods(400);
-  std::size_t resets = 0;
-  for (const hal::Frame& f : wire) {
-    resets += f.id == protocol::kCobNmt && f.data[0] == 0x82 ? 1U : 0U;
+  for (const std::uint8_t node : config.joint_nodes) {
+    EXPECT_TRUE(std::ranges::any_of(wire,
+                                    [node](const hal::Frame& f) {
+                                      return f.id == protocol::kCobNmt && f.data[0] == 0x82 &&
+                                             f.data[1] == node;
+                                    }))
+        << "no reset communication of node " << int{node};
   }
-  EXPECT_GE(resets, 3U);
   EXPECT_TRUE(arm->all_enabled());
   EXPECT_EQ(arm->fault(), ArmFault::kNone);
-  // A board that reboots is a fault; once reset, it is identified and started again.
+  // A board that is power-cycled (a new board object: its factory set-up, slot 0) is a
+  // fault; it is identified and configured again at once, and enabled after reset().
+  boards[1] = std::make_unique<JointBoard<Port, Joint>>(*ports[1], joints[1], config.joint_nodes[1],
+                                                        factory[1]);
+  const std::size_t before = wire.size();
   boards[1]->boot(now);
   periods(5);
   EXPECT_EQ(arm->fault(), ArmFault::kJointRebooted);
+  periods(50);
+  EXPECT_EQ(read(1, od::kCommandSlot, 0), 1U);  // written again
+  EXPECT_TRUE(std::ranges::any_of(wire.begin() + static_cast<std::ptrdiff_t>(before), wire.end(),
+                                  [](const hal::Frame& f) { return f.id == 0x592U; }));
   arm->reset();
   periods(300);
   EXPECT_EQ(arm->fault(), ArmFault::kNone);
   EXPECT_TRUE(arm->all_enabled());
   EXPECT_EQ(boards[1]->nmt_state(), protocol::NmtState::kOperational);
+}
+
+TEST_F(BoardBoot, ABoardStartedByAnotherToolWhileBootingIsResetFirst) {
+  start();
+  periods(1);
+  ASSERT_EQ(arm->board_state(1), BoardBootState::kBooting);
+  // A tool starts node 0x12 in the middle of its boot, and the controller hears it running.
+  boards[1]->on_frame(protocol::nmt_command_frame(protocol::NmtCommand::kStart, 0x12), now);
+  arm->on_frame(protocol::heartbeat_frame(0x12, protocol::NmtState::kOperational), now);
+  EXPECT_EQ(arm->board_state(1), BoardBootState::kWaiting);  // back to its boot-up
+  periods(250);
+  EXPECT_TRUE(std::ranges::any_of(wire, [](const hal::Frame& f) {
+    return f.id == protocol::kCobNmt && f.data[0] == 0x82 && f.data[1] == 0x12;
+  }));
+  EXPECT_TRUE(arm->all_enabled());
+  EXPECT_EQ(read(1, od::kCommandSlot, 0), 1U);
+}
+
+TEST_F(BoardBoot, ABoardNeverHeardIsErrorBAfterTheBootTime) {
+  config.boot_time_ms = 100;
+  alive[2] = false;  // board 0x13 is not powered: no boot-up, no heartbeat
+  start();
+  periods(100);
+  EXPECT_EQ(arm->fault(), ArmFault::kNone);
+  periods(3);
+  EXPECT_EQ(arm->fault(), ArmFault::kBoardBoot);
+  EXPECT_EQ(arm->boot_error().node, 0x13);
+  EXPECT_EQ(arm->boot_error().code, BootErrorCode::kNoResponse);
+  EXPECT_EQ(arm->boot_error().index, od::kDeviceType);
+  EXPECT_EQ(arm->boot_error().abort_code, protocol::sdo_abort::kTimeout);
+  EXPECT_EQ(arm->board_state(0), BoardBootState::kStarted);
+}
+
+TEST_F(BoardBoot, WithoutConfigurationEachBoardMustAlreadyCarryItsSlot) {
+  config.configure_boards = false;
+  factory[0].slot = 0;
+  factory[1].slot = 0;  // would apply joint 1's torque
+  factory[2].slot = 2;
+  start();
+  periods(30);
+  EXPECT_EQ(arm->fault(), ArmFault::kBoardBoot);
+  EXPECT_EQ(arm->boot_error().node, 0x12);
+  EXPECT_EQ(arm->boot_error().code, BootErrorCode::kConfiguration);
+  EXPECT_EQ(arm->boot_error().index, od::kCommandSlot);
+  EXPECT_EQ(arm->boot_error().expected, 1U);
+  EXPECT_EQ(arm->boot_error().read, 0U);
+  EXPECT_EQ(arm->board_state(0), BoardBootState::kStarted);
+  EXPECT_EQ(arm->board_state(2), BoardBootState::kStarted);
 }
 
 TEST_F(BoardBoot, AJointNodeIdTwiceStartsNoBoard) {
@@ -316,6 +380,17 @@ std::size_t count_after(const std::vector<hal::Frame>& w, std::size_t from, std:
   }
   return n;
 }
+// After the fault's EMCY: exactly one more command PDO, zero torques and the quick stop.
+void expect_one_quick_stop(const std::vector<hal::Frame>& w, std::size_t from, std::uint32_t id) {
+  EXPECT_EQ(count_after(w, from, id), 1U);
+  for (std::size_t i = from; i < w.size(); ++i) {
+    if (w[i].id == id) {
+      EXPECT_EQ(protocol::get_le(w[i].data, 6, 2), protocol::controlword::kQuickStopCmd);
+      EXPECT_EQ(protocol::get_le(w[i].data, 0, 4), 0U);
+      EXPECT_EQ(protocol::get_le(w[i].data, 4, 2), 0U);
+    }
+  }
+}
 bool heartbeats_after_are(const std::vector<hal::Frame>& w, std::size_t from, std::uint8_t state) {
   std::size_t n = 0;
   for (std::size_t i = from; i < w.size(); ++i) {
@@ -339,7 +414,7 @@ TEST_F(BoardBoot, OnACommunicationErrorPreOperationalStopsTheCommandsNotSync) {
   EXPECT_EQ(arm->fault(), ArmFault::kStaleFeedback);
   const std::size_t emcy = first_index(wire, protocol::kCobEmcy + 1);
   ASSERT_LT(emcy, wire.size());
-  EXPECT_EQ(count_after(wire, emcy, arm->command_cob_id()), 0U);  // the boards' watchdogs act
+  expect_one_quick_stop(wire, emcy, arm->command_cob_id());  // then the boards' watchdogs act
   EXPECT_GT(count_after(wire, emcy, protocol::kCobSync), 200U);
   EXPECT_TRUE(heartbeats_after_are(wire, emcy, 0x7F));
   arm->on_frame(protocol::SdoServer::upload_request(1, 0x1029, 1), now);  // still answered
@@ -364,7 +439,7 @@ TEST_F(BoardBoot, OnACommunicationErrorStoppedLeavesOnlyTheHeartbeat) {
   EXPECT_EQ(arm->fault(), ArmFault::kStaleFeedback);
   const std::size_t emcy = first_index(wire, protocol::kCobEmcy + 1);
   ASSERT_LT(emcy, wire.size());
-  EXPECT_EQ(count_after(wire, emcy, arm->command_cob_id()), 0U);
+  expect_one_quick_stop(wire, emcy, arm->command_cob_id());
   EXPECT_EQ(count_after(wire, emcy + 1, protocol::kCobSync), 0U);
   EXPECT_TRUE(heartbeats_after_are(wire, emcy, 0x04));
   arm->on_frame(protocol::SdoServer::upload_request(1, 0x1000, 0), now);  // no SDO in stopped

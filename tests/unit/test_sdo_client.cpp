@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 namespace antsm::protocol {
 namespace sdo_client_test {
 
@@ -104,26 +106,53 @@ TEST(SdoClient, ASegmentedAnswerIsFollowedAndALongerValueRefused) {
   EXPECT_FALSE(c.result().server_aborted);
 }
 
-TEST(SdoClient, SegmentsWithoutSizeAccumulateUpToFourBytes) {
+TEST(SdoClient, OneLastSegmentOfOneToFourBytesIsAllAValueMayTake) {
   SdoClient c(kTimeout);
+  // Size not indicated, one last segment of 4 bytes.
   (void)c.upload(kServer, 0x2001, 0, 0);
-  (void)c.on_frame(response(0x40, 0x2001, 0, 0), 0);  // segmented, size not indicated
-  CanFrame first = response(0x0C, 0, 0, 0);           // toggle 0, 6 unused: 1 byte, c = 0
-  first.data[1] = 0xAA;
-  auto next = c.on_frame(first, 0);
-  ASSERT_TRUE(next.has_value());
-  EXPECT_EQ(next->data[0], 0x70);             // toggle 1
-  CanFrame second = response(0x19, 0, 0, 0);  // toggle 1, 4 unused: 3 bytes, c = 1
-  second.data[1] = 0xBB;
-  second.data[2] = 0xCC;
-  second.data[3] = 0xDD;
-  EXPECT_FALSE(c.on_frame(second, 0).has_value());
+  (void)c.on_frame(response(0x40, 0x2001, 0, 0), 0);
+  CanFrame four = response(0x07, 0, 0, 0);  // toggle 0, 3 unused: 4 bytes, c = 1
+  four.data[1] = 0xAA;
+  four.data[2] = 0xBB;
+  four.data[3] = 0xCC;
+  four.data[4] = 0xDD;
+  EXPECT_FALSE(c.on_frame(four, 0).has_value());
+  EXPECT_EQ(c.state(), SdoClientState::kDone);
   EXPECT_EQ(c.result().value, 0xDDCCBBAAU);
-  // A last segment that does not bring the size indicated is a length mismatch.
+  // A segment that is not the last carries 7 bytes (CiA 301): more than a value holds, even
+  // one that claims fewer (n = 6) or none (n = 7).
+  for (const std::uint8_t cmd : std::array<std::uint8_t, 3>{0x00, 0x0C, 0x0E}) {
+    (void)c.upload(kServer, 0x2001, 0, 0);
+    (void)c.on_frame(response(0x40, 0x2001, 0, 0), 0);
+    expect_abort(c.on_frame(response(cmd, 0, 0, 0), 0), sdo_abort::kLengthTooHigh);
+  }
+  // The last segment must bring the size indicated, and at least one byte.
   (void)c.upload(kServer, 0x2001, 0, 0);
   (void)c.on_frame(response(0x41, 0x2001, 0, 4), 0);
-  CanFrame short_last = response(0x0B, 0, 0, 0);  // 5 unused: 2 bytes, c = 1
-  expect_abort(c.on_frame(short_last, 0), sdo_abort::kLengthMismatch);
+  expect_abort(c.on_frame(response(0x0B, 0, 0, 0), 0), sdo_abort::kLengthMismatch);  // 2 bytes
+  (void)c.upload(kServer, 0x2001, 0, 0);
+  (void)c.on_frame(response(0x41, 0x2001, 0, 0), 0);
+  expect_abort(c.on_frame(response(0x0F, 0, 0, 0), 0), sdo_abort::kLengthMismatch);  // none
+  (void)c.upload(kServer, 0x2001, 0, 0);
+  (void)c.on_frame(response(0x40, 0x2001, 0, 0), 0);
+  expect_abort(c.on_frame(response(0x0F, 0, 0, 0), 0), sdo_abort::kLengthMismatch);
+}
+
+TEST(SdoClient, AnExpeditedAnswerWithoutSizeIsFourBytes) {
+  SdoClient c(kTimeout);
+  (void)c.upload(kServer, 0x1000, 0, 0);
+  EXPECT_FALSE(c.on_frame(response(0x42, 0x1000, 0, 0x00020192), 0).has_value());
+  EXPECT_EQ(c.state(), SdoClientState::kDone);
+  EXPECT_EQ(c.result().bytes, 4);
+  EXPECT_EQ(c.result().value, 0x00020192U);
+}
+
+TEST(SdoClient, TheTimeoutIsOneDeadlineForTheWholeTransfer) {
+  SdoClient c(kTimeout);
+  (void)c.upload(kServer, 0x2001, 0, 0);
+  // A slow server's answers do not extend it.
+  ASSERT_TRUE(c.on_frame(response(0x40, 0x2001, 0, 0), kTimeout - 1).has_value());
+  expect_abort(c.poll(kTimeout + 1), sdo_abort::kTimeout);
 }
 
 TEST(SdoClient, AWrongToggleMultiplexerOrSpecifierAbortsWithItsCode) {
@@ -134,8 +163,11 @@ TEST(SdoClient, AWrongToggleMultiplexerOrSpecifierAbortsWithItsCode) {
   EXPECT_EQ(c.state(), SdoClientState::kFailed);
   EXPECT_EQ(c.result().abort_code, sdo_abort::kToggleBit);
 
+  // An answer for another object, or an abort of it, is a stale one: ignored.
   (void)c.upload(kServer, 0x1000, 0, 0);
-  expect_abort(c.on_frame(response(0x43, 0x1018, 2, 7), 0), sdo_abort::kIncompatible);
+  EXPECT_FALSE(c.on_frame(response(0x43, 0x1018, 2, 7), 0).has_value());
+  EXPECT_FALSE(c.on_frame(response(0x80, 0x1018, 2, sdo_abort::kTimeout), 0).has_value());
+  EXPECT_TRUE(c.busy());
 
   (void)c.download(kServer, 0x1017, 0, 5, 2, 0);
   expect_abort(c.on_frame(response(0x43, 0x1017, 0, 7), 0), sdo_abort::kCommandSpecifier);
@@ -143,7 +175,7 @@ TEST(SdoClient, AWrongToggleMultiplexerOrSpecifierAbortsWithItsCode) {
   (void)c.upload(kServer, 0x1000, 0, 0);
   (void)c.on_frame(response(0x41, 0x1000, 0, 0), 0);
   expect_abort(c.on_frame(response(0x43, 0x1000, 0, 7), 0), sdo_abort::kCommandSpecifier);
-  EXPECT_EQ(c.counters().failures, 4U);
+  EXPECT_EQ(c.counters().failures, 3U);
 }
 
 TEST(SdoClient, ASilentServerTimesOutAndStrayFramesAreIgnored) {
