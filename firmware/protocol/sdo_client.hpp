@@ -177,7 +177,7 @@ class SdoClient {
     }
     const auto n = static_cast<std::uint8_t>(7U - ((f.data[0] >> 1U) & 0x07U));
     const bool last = (f.data[0] & 0x01U) != 0;
-    // Every segment but the last carries 7 bytes (CiA 301 7.2.4.3.5), more than the 4 held.
+    // Every segment but the last carries 7 bytes (CiA 301 segment upload), more than 4.
     if (!last || result_.bytes + n > kMaxBytes) {
       return fail(sdo_abort::kLengthTooHigh);
     }
