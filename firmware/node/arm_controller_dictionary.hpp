@@ -247,29 +247,18 @@ constexpr void arm_controller_objects(const ArmControllerTable& v, std::uint8_t 
 
 inline constexpr std::uint8_t kArmTableNodeId = 1;
 
-inline constexpr std::size_t kArmControllerRows = [] {
-  std::size_t n = 0;
-  arm_controller_objects(ArmControllerTable{}, kArmTableNodeId,
-                         protocol::OdRows{[&n](const protocol::OdRow& /*r*/) { ++n; }});
-  return n;
-}();
+inline constexpr std::size_t kArmControllerRows = protocol::od_row_count(
+    [](auto&& rows) { arm_controller_objects(ArmControllerTable{}, kArmTableNodeId, rows); });
 
+// The table as an array (for a generator and the checks below), for the bundled arm's
+// three boards: the controller builds its dictionary from the rows.
 constexpr std::array<protocol::OdRow, kArmControllerRows> arm_controller_table(
     const ArmControllerTable& v = {}, std::uint8_t node_id = kArmTableNodeId) {
-  std::array<protocol::OdRow, kArmControllerRows> rows{};
-  std::size_t k = 0;
-  arm_controller_objects(v, node_id,
-                         protocol::OdRows{[&](const protocol::OdRow& r) { rows[k++] = r; }});
-  return rows;
+  return protocol::od_row_array<kArmControllerRows>(
+      [&](auto&& rows) { arm_controller_objects(v, node_id, rows); });
 }
 static_assert(protocol::od_table_valid(arm_controller_table()));
-static_assert([] {
-  std::size_t entries = 0;
-  for (const protocol::OdRow& r : arm_controller_table()) {
-    entries += r.header ? 0U : 1U;
-  }
-  return entries <= kArmControllerObjects;
-}());
+static_assert(protocol::od_entry_count(arm_controller_table()) <= kArmControllerObjects);
 
 // Sealed: the controller publishes its diagnostics through slots found once. The table fits
 // (asserted above), so only a bad node-ID could leave it incomplete: then every read is 0.

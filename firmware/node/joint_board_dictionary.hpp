@@ -310,31 +310,18 @@ constexpr void joint_board_objects(const JointBoardDefaults& v, std::uint8_t nod
 // The node-ID a generator builds the table with (kNodeRelative defaults subtract it).
 inline constexpr std::uint8_t kTableNodeId = 1;
 
-inline constexpr std::size_t kJointBoardRows = [] {
-  std::size_t n = 0;
-  joint_board_objects(JointBoardDefaults{}, kTableNodeId,
-                      protocol::OdRows{[&n](const protocol::OdRow& /*r*/) { ++n; }});
-  return n;
-}();
+inline constexpr std::size_t kJointBoardRows = protocol::od_row_count(
+    [](auto&& rows) { joint_board_objects(JointBoardDefaults{}, kTableNodeId, rows); });
 
 // The table as an array, headers included (for a generator and the checks below; the board
 // builds from rows).
 constexpr std::array<protocol::OdRow, kJointBoardRows> joint_board_table(
     const JointBoardDefaults& v = {}, std::uint8_t node_id = kTableNodeId) {
-  std::array<protocol::OdRow, kJointBoardRows> rows{};
-  std::size_t k = 0;
-  joint_board_objects(v, node_id,
-                      protocol::OdRows{[&](const protocol::OdRow& r) { rows[k++] = r; }});
-  return rows;
+  return protocol::od_row_array<kJointBoardRows>(
+      [&](auto&& rows) { joint_board_objects(v, node_id, rows); });
 }
 static_assert(protocol::od_table_valid(joint_board_table()));
-static_assert([] {
-  std::size_t entries = 0;
-  for (const protocol::OdRow& r : joint_board_table()) {
-    entries += r.header ? 0U : 1U;
-  }
-  return entries <= kJointBoardObjects;
-}());
+static_assert(protocol::od_entry_count(joint_board_table()) <= kJointBoardObjects);
 
 // What the board does with each row of its table: add it to a new dictionary, or restore
 // its value after an NMT reset (communication objects only, or all). One type for both, so

@@ -203,6 +203,37 @@ constexpr std::size_t od_text_length(const char* text) {
   return text == nullptr ? 0 : std::string_view(text).size();
 }
 
+// A device's table is a function that hands each of its rows to an OdRows; `emit(rows)`
+// calls it with `rows`. Its number of rows, its rows as an array (headers included, for a
+// generator and the checks of a table; a device builds its dictionary from the rows), and
+// how many of them are entries.
+template <typename Emit>
+constexpr std::size_t od_row_count(Emit emit) {
+  std::size_t n = 0;
+  emit(OdRows{[&n](const OdRow& /*r*/) { ++n; }});
+  return n;
+}
+template <std::size_t N, typename Emit>
+constexpr std::array<OdRow, N> od_row_array(Emit emit) {
+  std::array<OdRow, N> rows{};
+  std::size_t k = 0;
+  emit(OdRows{[&](const OdRow& r) {
+    if (k < N) {
+      rows[k] = r;
+    }
+    ++k;
+  }});
+  return rows;
+}
+template <std::size_t N>
+constexpr std::size_t od_entry_count(const std::array<OdRow, N>& rows) {
+  std::size_t entries = 0;
+  for (const OdRow& r : rows) {
+    entries += r.header ? 0U : 1U;
+  }
+  return entries;
+}
+
 // A table a dictionary can be built from and an EDS written of: unique keys, ranges within
 // their types and not empty, defaults within their ranges, texts that fit a transfer, and
 // headers only before sub-entries of their own index.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "hal/can_bus.hpp"
+#include "sil/common/hex.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -13,19 +14,12 @@
 
 namespace antsm::sil::canopen {
 
-inline void put_hex(std::string& out, unsigned v, int digits) {
-  constexpr std::string_view kDigits = "0123456789ABCDEF";
-  for (int k = digits - 1; k >= 0; --k) {
-    out.push_back(kDigits[(v >> (4U * static_cast<unsigned>(k))) & 0xFU]);
-  }
-}
-
 // Appends `f` as a line.
 inline void append_line(std::string& out, const hal::Frame& f) {
-  put_hex(out, f.id, 3);
+  append_hex(out, f.id & 0xFFFU, 3);  // three digits: the lines carry 11-bit identifiers
   out.push_back('#');
   for (std::size_t k = 0; k < f.dlc; ++k) {
-    put_hex(out, f.data[k], 2);
+    append_hex(out, f.data[k], 2);
   }
   out.push_back('\n');
 }

@@ -2,10 +2,10 @@
 
 #include "firmware/node/arm_controller_dictionary.hpp"
 #include "firmware/node/joint_board_dictionary.hpp"
+#include "sil/common/hex.hpp"
 
 #include <map>
 #include <stdexcept>
-#include <string_view>
 
 namespace antsm::sil {
 namespace {
@@ -14,19 +14,6 @@ using protocol::OdAccess;
 using protocol::OdEntry;
 using protocol::OdRow;
 using protocol::OdType;
-
-// Upper-case hex digits, at least `digits` of them.
-std::string hex_digits(std::uint64_t v, std::size_t digits) {
-  constexpr std::string_view kDigits = "0123456789ABCDEF";
-  std::string s(1, kDigits[v & 0xFU]);
-  for (v >>= 4U; v != 0; v >>= 4U) {
-    s.insert(s.begin(), kDigits[v & 0xFU]);
-  }
-  if (s.size() < digits) {
-    s.insert(0, digits - s.size(), '0');
-  }
-  return s;
-}
 
 std::string hex(std::uint64_t v, std::size_t digits) {
   return "0x" + hex_digits(v, digits);

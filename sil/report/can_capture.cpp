@@ -1,7 +1,8 @@
 #include "sil/report/can_capture.hpp"
 
+#include "sil/common/hex.hpp"
+
 #include <ostream>
-#include <string_view>
 #include <utility>
 
 namespace antsm::sil {
@@ -45,27 +46,21 @@ std::array<std::uint8_t, 16> socketcan_record(const hal::Frame& f) {
 }
 
 std::string candump_line(const hal::Frame& f, std::int64_t t_ns, const std::string& iface) {
-  constexpr std::string_view kHex = "0123456789ABCDEF";
-  const auto put = [&](std::string& s, std::uint32_t v, int digits) {
-    for (int k = digits - 1; k >= 0; --k) {
-      s.push_back(kHex[(v >> (4U * static_cast<unsigned>(k))) & 0xFU]);
-    }
-  };
   const std::int64_t t = t_ns < 0 ? 0 : t_ns;
   const std::string micros = std::to_string((t / 1000) % 1'000'000);
   std::string s = "(" + std::to_string(t / 1'000'000'000) + "." +
                   std::string(6 - micros.size(), '0') + micros + ") " + iface + " ";
   if (f.extended) {
-    put(s, f.id & 0x1FFFFFFFU, 8);
+    append_hex(s, f.id & 0x1FFFFFFFU, 8);
   } else {
-    put(s, f.id & 0x7FFU, 3);
+    append_hex(s, f.id & 0x7FFU, 3);
   }
   s.push_back('#');
   if (f.remote) {
     s.push_back('R');
   } else {
     for (std::size_t k = 0; k < f.dlc && k < 8; ++k) {
-      put(s, f.data[k], 2);
+      append_hex(s, f.data[k], 2);
     }
   }
   s.push_back('\n');

@@ -27,6 +27,7 @@
 #include "firmware/node/arm_controller.hpp"
 #include "firmware/node/joint_board.hpp"
 #include "hal/loopback/loopback_bus.hpp"
+#include "sil/common/hex.hpp"
 
 #include <algorithm>
 #include <array>
@@ -108,20 +109,13 @@ inline std::string describe(const node::BootError& e) {
   if (e.node == 0) {
     return "";
   }
-  const auto hex = [](std::uint32_t v, int digits) {
-    std::string s(static_cast<std::size_t>(digits), '0');
-    for (int k = digits - 1; k >= 0; --k, v >>= 4U) {
-      s[static_cast<std::size_t>(k)] = "0123456789ABCDEF"[v & 0xFU];
-    }
-    return s;
-  };
-  const std::string s = "; board 0x" + hex(e.node, 2) + ", CiA 302-2 error " +
-                        std::string(1, static_cast<char>(e.code)) + " at 0x" + hex(e.index, 4) +
-                        ":" + hex(e.sub, 2);
+  const std::string s = "; board 0x" + hex_digits(e.node, 2) + ", CiA 302-2 error " +
+                        std::string(1, static_cast<char>(e.code)) + " at 0x" +
+                        hex_digits(e.index, 4) + ":" + hex_digits(e.sub, 2);
   if (e.abort_code != 0) {
-    return s + ": SDO abort 0x" + hex(e.abort_code, 8);
+    return s + ": SDO abort 0x" + hex_digits(e.abort_code, 8);
   }
-  return s + ": read 0x" + hex(e.read, 8) + ", expected 0x" + hex(e.expected, 8);
+  return s + ": read 0x" + hex_digits(e.read, 8) + ", expected 0x" + hex_digits(e.expected, 8);
 }
 
 template <int N>
