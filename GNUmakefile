@@ -1,5 +1,5 @@
 # Thin front door; the scripts do the work (see README.md).
-.PHONY: demo test bench lint format bootstrap clean
+.PHONY: demo test bench package lint format bootstrap clean
 
 demo:
 	@scripts/demo.sh
@@ -15,6 +15,12 @@ bench:
 	@build/host-release/tests/antsm_bench_control --benchmark_min_time=0.5
 	@build/host-release/tests/antsm_bench_sil
 	@build/host-release/tests/antsm_bench_mujoco --benchmark_min_time=0.5
+
+# The Debian package (CPack) into build/host-release/antsm_<version>_<arch>.deb.
+package:
+	@scripts/bootstrap.sh host
+	@cmake --preset host-release >/dev/null
+	@cmake --build --preset host-release --target package
 
 lint:
 	@scripts/lint.sh format

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the build needs, and nothing else.
 # Idempotent: when everything is present it only queries dpkg and exits.
-# Usage: scripts/bootstrap.sh [host|vcan|target|all]   (default: host)
-#   host:   compilers, libraries and tools for building and unit-testing.
+# Usage: scripts/bootstrap.sh [demo|host|vcan|target|all]   (default: host)
+#   demo:   what `make demo` needs: the compiler, the tool's libraries and the plots' Python.
+#   host:   compilers, libraries and tools for building and testing everything on the host.
 #   vcan:   what tests/vcan needs to boot its own small Linux VM with vcan0
 #           (qemu, busybox-static for the initramfs, can-utils, iproute2, ...).
 #   target: the Cortex-M cross toolchain with newlib and QEMU's Arm system emulator
@@ -12,20 +13,34 @@ set -euo pipefail
 
 profile="${1:-host}"
 
-host_packages=(
-  cmake ninja-build g++ make pkg-config
+demo_packages=(
+  cmake ninja-build g++ make pkg-config ccache
   libeigen3-dev
+  libcli11-dev
+  libtomlplusplus-dev
+  # run.mat, the MATLAB/Octave copy of each run (sil/report/mat_file.hpp).
+  libmatio-dev
+  python3 python3-matplotlib
+)
+
+host_packages=(
+  "${demo_packages[@]}"
   libgtest-dev libgmock-dev
   catch2
   libbenchmark-dev
-  libcli11-dev
-  libtomlplusplus-dev
-  python3 python3-matplotlib
+  # The Python module (sil/python) and its pytest suite.
+  pybind11-dev python3-dev python3-numpy python3-pytest
+  # The Octave read-back of run.mat (tests/octave).
+  octave
+  # The Debian package: dpkg-shlibdeps for its dependencies, lintian to check it
+  # (tests/install).
+  dpkg-dev lintian
+  # A single-node Slurm cluster for the sharded sweep (tests/slurm), GNU parallel beside it.
+  slurm-wlm munge parallel
   clang clang-format libclang-rt-14-dev
   # clang-tidy 22 (Debian 12's security archive) does not walk the system headers' declarations:
   # a quarter of clang-tidy 14's time on the same units (BENCHMARKS.md, the test suite).
   clang-tidy-22
-  ccache
   valgrind
   tshark
   # MuJoCo 2.2, the simulator our plant is compared with (tests/bench/bench_mujoco.cpp).
@@ -56,11 +71,12 @@ target_packages=(
 )
 
 case "$profile" in
+  demo)   packages=("${demo_packages[@]}") ;;
   host)   packages=("${host_packages[@]}") ;;
   vcan)   packages=("${vcan_packages[@]}") ;;
   target) packages=("${target_packages[@]}") ;;
   all)    packages=("${host_packages[@]}" "${vcan_packages[@]}" "${target_packages[@]}") ;;
-  *) echo "bootstrap: unknown profile '$profile' (expected: host, vcan, target or all)" >&2; exit 2 ;;
+  *) echo "bootstrap: unknown profile '$profile' (expected: demo, host, vcan, target or all)" >&2; exit 2 ;;
 esac
 
 # One dpkg query for all of them (a package dpkg has never heard of is simply not listed).
@@ -83,7 +99,9 @@ install_packages() {
   local sudo_cmd=()
   if [[ $(id -u) -ne 0 ]]; then
     command -v sudo >/dev/null || { echo "bootstrap: not root and no sudo; install: ${missing[*]}" >&2; exit 1; }
-    sudo_cmd=(sudo)
+    # sudo resets the environment: the non-interactive front end is passed through env(1),
+    # so no package's configuration dialog can stop the install.
+    sudo_cmd=(sudo env DEBIAN_FRONTEND=noninteractive)
   fi
   export DEBIAN_FRONTEND=noninteractive
   if ! "${sudo_cmd[@]}" apt-get install -y --no-install-recommends "${missing[@]}"; then

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite, as `make test` and CI run it: install what is missing, check
 # formatting, build and test the optimised host build (component tests, scenario specs,
-# benchmark smoke runs, the firmware link check), build and test the ASan+UBSan build (unit
+# benchmark smoke runs, the firmware link check, the Python module, the Octave read-back, the
+# Slurm sweep), build the Debian package and check it, build and test the ASan+UBSan build (unit
 # and component tests; not the scenario specs, which are full SIL runs and 10x slower there,
 # nor the benchmarks), the vcan suite (the node processes over SocketCAN, in a VM when the
 # kernel has no CAN), the Cortex-M builds with their checks under QEMU (toolchain/README.md),
@@ -33,6 +34,15 @@ stage "format" scripts/lint.sh format
 stage "configure host-release" cmake --preset host-release
 stage "build host-release" cmake --build --preset host-release
 stage "test host-release" ctest --preset host-release -j "$(nproc)"
+# The Debian package: built by CPack, checked by lintian, unpacked into a throw-away root and
+# run from there (tests/install/check_package.sh).
+package_check() {
+  rm -f build/host-release/antsm_*.deb
+  cmake --build --preset host-release --target package
+  local debs=(build/host-release/antsm_*.deb)
+  tests/install/check_package.sh "${debs[0]}"
+}
+stage "package" package_check
 # The nodes as processes over SocketCAN on vcan0: natively where the kernel has CAN, else in
 # the project's QEMU Linux VM (tests/vcan/README.md).
 stage "vcan suite" tests/vcan/run_vcan_suite.sh --bin-dir build/host-release/vcan-bin

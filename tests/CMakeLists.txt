@@ -1,9 +1,17 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The one object that names the repository's path (tests/support/source_dir.hpp): the tests
+# read the sources' scenarios and models; the tool itself never does (sil/common/data_dir.hpp).
+configure_file(support/source_dir.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/source_dir.cpp"
+               @ONLY)
+add_library(antsm_source_dir STATIC "${CMAKE_CURRENT_BINARY_DIR}/generated/source_dir.cpp")
+target_include_directories(antsm_source_dir PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(antsm_source_dir PRIVATE antsm_warnings)
+
 add_library(antsm_test_support INTERFACE)
 target_include_directories(antsm_test_support INTERFACE "${PROJECT_SOURCE_DIR}")
-target_link_libraries(antsm_test_support INTERFACE GTest::gtest GTest::gtest_main)
+target_link_libraries(antsm_test_support INTERFACE GTest::gtest GTest::gtest_main antsm_source_dir)
 
 # MuJoCo 2.2 (Debian libmujoco-dev) for the comparison of our plant with it (issue 19): the
 # component test and the benchmark. Found by hand: Debian 12's mujocoConfig.cmake names
@@ -29,11 +37,16 @@ target_link_libraries(antsm_mujoco INTERFACE "${ANTSM_MUJOCO_LIBRARY}")
 
 add_subdirectory(unit)
 add_subdirectory(component)
+add_subdirectory(slurm)
+add_subdirectory(octave)
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   add_subdirectory(vcan)
 endif()
 if(ANTSM_SCENARIO_SPECS)
   add_subdirectory(scenarios)
+endif()
+if(TARGET antsm_python)
+  add_subdirectory(python)  # the Python module against the antsm CLI (sil/python)
 endif()
 
 if(ANTSM_BENCHMARKS)
@@ -51,12 +64,12 @@ target_include_directories(antsm_bench_control PRIVATE "${PROJECT_SOURCE_DIR}")
 add_test(NAME bench_control_smoke COMMAND antsm_bench_control --benchmark_min_time=0.001)
 set_tests_properties(bench_control_smoke PROPERTIES LABELS "bench")
 add_executable(antsm_bench_sil bench/bench_sil.cpp)
-target_link_libraries(antsm_bench_sil PRIVATE antsm_sil benchmark::benchmark antsm_warnings)
+target_link_libraries(antsm_bench_sil PRIVATE antsm_sil antsm_source_dir benchmark::benchmark antsm_warnings)
 add_test(NAME bench_sil_smoke COMMAND antsm_bench_sil --benchmark_min_time=0.001
          "--benchmark_filter=BM_LoopbackArmBus|BM_SilOmniGroup/arms:1/")
 set_tests_properties(bench_sil_smoke PROPERTIES LABELS "bench")
 add_executable(antsm_bench_mujoco bench/bench_mujoco.cpp)
-target_link_libraries(antsm_bench_mujoco PRIVATE antsm_sil antsm::mujoco benchmark::benchmark
+target_link_libraries(antsm_bench_mujoco PRIVATE antsm_sil antsm_source_dir antsm::mujoco benchmark::benchmark
                       antsm_warnings)
 target_include_directories(antsm_bench_mujoco PRIVATE "${PROJECT_SOURCE_DIR}")
 add_test(NAME bench_mujoco_smoke COMMAND antsm_bench_mujoco --benchmark_min_time=0.001)

@@ -1,6 +1,6 @@
 #include "sil/report/plotter.hpp"
 
-#include "sil/common/source_dir.hpp"
+#include "sil/common/data_dir.hpp"
 #include "sil/report/atomic_file.hpp"
 
 #include <spawn.h>
@@ -23,7 +23,7 @@ namespace antsm::sil {
 namespace {
 
 std::filesystem::path script_path() {
-  return antsm::sil::source_dir() / "sil" / "report" / "plot_timeseries.py";
+  return antsm::sil::data_dir() / "plot_timeseries.py";
 }
 
 const char* kind_name(PanelKind k) {

@@ -1,6 +1,8 @@
 #include "sil/report/run_report.hpp"
 
 #include "sil/report/atomic_file.hpp"
+#include "sil/report/column_schema.hpp"
+#include "sil/report/mat_file.hpp"
 #include "sil/report/plotter.hpp"
 #include "sil/report/report_format.hpp"
 #include "sil/sim/run_kind.hpp"
@@ -237,9 +239,13 @@ std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_pl
 
 void write_run_outputs(const Scenario& sc, const RunResult& r, const CsvTable& timeseries,
                        const std::filesystem::path& dir, bool plots, Plotter* plotter) {
+  // The schema first: a column without units fails before any file is written.
+  const std::vector<ColumnSchema> schema = column_schema(schema_context(sc), timeseries.columns());
   std::filesystem::create_directories(dir);
   timeseries.write(dir / "timeseries.csv");
+  write_file_atomically(dir / "timeseries.schema.json", schema_json(sc, schema));
   write_file_atomically(dir / "summary.json", summary_json(sc, r));
+  write_run_mat(dir / "run.mat", sc, r, timeseries, schema);
   if (plots) {
     const auto figures = kind_of(sc).plots(sc, timeseries.columns());
     if (plotter != nullptr) {

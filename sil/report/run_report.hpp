@@ -1,7 +1,9 @@
 // Everything a run leaves in its output folder, each file written atomically:
 //   timeseries.csv  time series (time, joints, task-space positions, errors, torques,
 //                   per-link equivalent delays and loss flags)
+//   timeseries.schema.json  unit and meaning of every column (column_schema.hpp)
 //   summary.json    scenario, run figures, per-agent metrics, per-link network figures
+//   run.mat         the time series, units and summary for MATLAB / Octave (mat_file.hpp)
 //   report.md       the page a person reads first: set-up, results, the thesis's numbers
 //   *.png           the plots of the run's kind (matplotlib)
 // What is on the page and in the plots is the run kind's (sil/sim/run_kind.hpp).

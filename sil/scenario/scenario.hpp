@@ -368,4 +368,9 @@ const ArmSpec& arm_named(const Scenario& sc, const std::string& name);
 // Reads, overrides and validates a scenario file; throws ScenarioError naming the key.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
+// The same for a scenario given as TOML text; name stands for its file in error messages
+// and in Scenario::file, and relative paths in the text resolve against name's folder.
+Scenario load_scenario_text(const std::string& text, const std::vector<std::string>& overrides = {},
+                            const std::string& name = "<string>");
+
 }  // namespace antsm::sil

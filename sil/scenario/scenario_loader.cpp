@@ -271,8 +271,12 @@ const char* kind_name(const Scenario& sc) {
   return std::visit([](const auto& spec) { return spec.kKind; }, sc.run);
 }
 
-Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
-  toml::table doc = load_toml(path);
+namespace {
+
+// A parsed scenario document read as the scenario file `path` (errors name it, relative
+// paths in it resolve against its folder).
+Scenario read_scenario(toml::table doc, const std::string& path,
+                       const std::vector<std::string>& overrides) {
   for (const auto& o : overrides) {
     apply_override(doc, o);
   }
@@ -305,6 +309,25 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   root.finish();
   detail::cross_check(s);
   return s;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  return read_scenario(load_toml(path), path, overrides);
+}
+
+Scenario load_scenario_text(const std::string& text, const std::vector<std::string>& overrides,
+                            const std::string& name) {
+  toml::table doc;
+  try {
+    doc = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw ScenarioError(name + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                        ": " + std::string(e.description()));
+  }
+  return read_scenario(std::move(doc), name, overrides);
 }
 
 const ArmSpec& arm_named(const Scenario& sc, const std::string& name) {

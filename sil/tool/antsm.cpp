@@ -1,216 +1,30 @@
-// antsm: the SIL command-line tool.
-//   antsm run SCENARIO [--set key=value ...] [--out DIR] [--no-plots]
+// antsm: the SIL command-line tool (README, "The antsm tool").
+//   antsm run SCENARIO [--set key=value ...] [--out DIR] [--no-plots] [--case NAME]
 //   antsm sweep SCENARIO --vary key=v1,v2,... [--repeat N] [--jobs N] [--shard K/N] [--out DIR]
-//   antsm list
-//   antsm check SCENARIO [--set key=value ...]
-// SCENARIO is a path or the name of a bundled scenario (sil/scenarios/NAME.toml).
+//   antsm sweep-merge OUT SHARD_DIR... [--allow-missing]
+//   antsm list | check SCENARIO | eds DEVICE | bus-load
+//   antsm --version;  --quiet / --json before or after the subcommand
+// SCENARIO is a path or the name of a bundled scenario (sil/common/data_dir.hpp). Exit codes:
+// sil/tool/exit_codes.hpp.
 #include "sil/canopen/eds.hpp"
-#include "sil/common/source_dir.hpp"
-#include "sil/report/atomic_file.hpp"
-#include "sil/report/can_capture.hpp"
-#include "sil/report/case_report.hpp"
-#include "sil/report/run_report.hpp"
-#include "sil/scenario/scenario.hpp"
-#include "sil/scenario/toml_reader.hpp"
-#include "sil/sim/simulation.hpp"
-#include "sil/tool/batch.hpp"
 #include "sil/tool/bus_load_report.hpp"
-#include "sil/tool/progress.hpp"
-#include "sil/tool/run_scenario.hpp"
+#include "sil/tool/commands.hpp"
+#include "sil/tool/exit_codes.hpp"
 #include "sil/tool/sweep.hpp"
+#include "sil/tool/sweep_merge_cli.hpp"
+#include "sil/tool/version.hpp"
 
+#include <toml++/toml.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
-#include <iomanip>
 #include <iostream>
-#include <sstream>
 #include <thread>
 
 namespace {
 
 namespace fs = std::filesystem;
-using antsm::sil::Scenario;
-
-fs::path bundled_dir() {
-  return antsm::sil::source_dir() / "sil" / "scenarios";
-}
-
-std::string resolve_scenario(const std::string& arg) {
-  if (fs::exists(arg)) {
-    return arg;
-  }
-  const fs::path bundled = bundled_dir() / (arg + ".toml");
-  if (fs::exists(bundled)) {
-    return fs::proximate(bundled).string();  // relative to the working directory if possible
-  }
-  throw antsm::sil::ScenarioError("no scenario file '" + arg +
-                                  "' and no bundled scenario of that name (see `antsm list`)");
-}
-
-// First comment block of a scenario file, for `antsm list`.
-std::string header_line(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.starts_with("# ")) {
-      return line.substr(2);
-    }
-  }
-  return "";
-}
-
-// The EDS (CiA 306) or the Markdown table of a device, from its table of objects.
-int cmd_eds(const std::string& device, const std::string& format, const fs::path& out) {
-  const std::string text =
-      format == "md" ? antsm::sil::device_markdown(device) : antsm::sil::device_eds(device);
-  if (out.empty()) {
-    std::cout << text;
-  } else {
-    antsm::sil::write_file_atomically(out, text);
-  }
-  return 0;
-}
-
-int cmd_list() {
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(bundled_dir())) {
-    if (e.path().extension() == ".toml") {
-      files.push_back(e.path());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  for (const auto& f : files) {
-    std::cout << std::left << std::setw(26) << f.stem().string() << header_line(f) << "\n";
-  }
-  return 0;
-}
-
-int cmd_check(const std::string& scenario, const std::vector<std::string>& sets) {
-  const Scenario sc = antsm::sil::load_scenario(resolve_scenario(scenario), sets);
-  std::cout << sc.file << ": ok\n  " << sc.name << ": " << sc.arms.size() << " arm(s), "
-            << sc.duration_s << " s at " << 1.0 / sc.control_period_s << " Hz control, "
-            << 1.0 / sc.physics_step_s << " Hz physics\n";
-  std::cout << "  " << antsm::sil::kind_of(sc).describe(sc) << "\n";
-  return 0;
-}
-
-// Runs every [[case]] of a scenario (in parallel) and writes the combined report.
-int run_cases(const Scenario& sc, const std::vector<std::string>& sets, const fs::path& out,
-              bool plots, int jobs) {
-  std::vector<antsm::sil::BatchJob> batch;
-  std::vector<antsm::sil::CaseResult> results(sc.cases.size());
-  for (std::size_t i = 0; i < sc.cases.size(); ++i) {
-    std::ostringstream dir;
-    dir << "case-" << std::setw(2) << std::setfill('0') << i + 1 << "-"
-        << antsm::sil::slug(sc.cases[i].name);
-    results[i].dir = dir.str();
-    std::vector<std::string> case_sets = sets;
-    case_sets.insert(case_sets.end(), sc.cases[i].sets.begin(), sc.cases[i].sets.end());
-    batch.push_back({case_sets, out / results[i].dir});
-  }
-  const auto outcomes =
-      antsm::sil::run_batch(sc.file, batch, jobs, plots, true, "cases " + sc.name);
-  int failures = 0;
-  for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    results[i].ok = outcomes[i].ok;
-    results[i].error = outcomes[i].error;
-    results[i].metrics = outcomes[i].metrics;
-    failures += outcomes[i].ok ? 0 : 1;
-  }
-  antsm::sil::write_case_report(sc, results, out);
-  std::cout << sc.name << ": " << sc.cases.size() << " cases, " << failures << " failed\n"
-            << "  report: " << (out / "report.md").string() << "\n";
-  return failures > 0 ? 4 : 0;
-}
-
-// --capture FILE: one capture per arm bus (FILE itself for a single arm, else FILE's stem with
-// "-<arm>" before the extension).
-fs::path capture_path(const fs::path& file, const Scenario& sc, const std::string& arm) {
-  if (sc.arms.size() == 1) {
-    return file;
-  }
-  fs::path p = file;
-  p.replace_filename(file.stem().string() + "-" + arm + file.extension().string());
-  return p;
-}
-
-int cmd_run(const std::string& scenario, const std::vector<std::string>& sets, fs::path out,
-            bool plots, const std::string& only_case, int jobs, const fs::path& capture) {
-  Scenario sc = antsm::sil::load_scenario(resolve_scenario(scenario), sets);
-  if (out.empty()) {
-    out = fs::path("out") / sc.name;
-  }
-  if (!capture.empty() && !sc.cases.empty() && only_case.empty()) {
-    throw antsm::sil::ScenarioError("--capture " + capture.string() + ": " + sc.file + " has " +
-                                    std::to_string(sc.cases.size()) +
-                                    " cases; expected a single run (choose one with --case)");
-  }
-  if (!sc.cases.empty() && only_case.empty()) {
-    return run_cases(sc, sets, out, plots, jobs);
-  }
-  if (!only_case.empty()) {
-    const auto it = std::find_if(sc.cases.begin(), sc.cases.end(),
-                                 [&](const auto& c) { return c.name == only_case; });
-    if (it == sc.cases.end()) {
-      throw antsm::sil::ScenarioError(sc.file + ": no [[case]] named \"" + only_case + "\"");
-    }
-    std::vector<std::string> case_sets = sets;
-    case_sets.insert(case_sets.end(), it->sets.begin(), it->sets.end());
-    sc = antsm::sil::load_scenario(sc.file, case_sets);
-  }
-  if (!capture.empty() && sc.wiring != antsm::sil::Wiring::kNodes) {
-    throw antsm::sil::ScenarioError("--capture " + capture.string() + ": " + sc.file +
-                                    " has scenario.wiring = \"direct\" (no CAN bus to capture); "
-                                    "expected \"nodes\"");
-  }
-  std::vector<std::unique_ptr<antsm::sil::CanCapture>> captures;
-  antsm::sil::BusTapFactory taps;
-  if (!capture.empty()) {
-    taps = [&](const std::string& arm) {
-      captures.push_back(
-          std::make_unique<antsm::sil::CanCapture>(capture_path(capture, sc, arm), arm));
-      antsm::sil::CanCapture* c = captures.back().get();
-      return [c](const antsm::hal::Frame& f) { c->write(f); };
-    };
-  }
-  antsm::sil::RunResult r;
-  {
-    antsm::sil::Progress bar("run " + sc.name);
-    r = antsm::sil::run_scenario(
-        sc, out, plots && sc.plots,
-        [&](double f) {
-          std::ostringstream d;
-          d << std::fixed << std::setprecision(1) << f * sc.duration_s << "/" << sc.duration_s
-            << " s";
-          bar.update(f, d.str());
-        },
-        taps);
-  }
-  for (auto& c : captures) {
-    c->commit();
-    std::cout << "  capture: " << c->path().string() << " (" << c->frames()
-              << " CAN frames, LINKTYPE_CAN_SOCKETCAN; the nodes' clock: boot-up at 0, "
-                 "scenario t = 0 after the enable sequence)\n";
-  }
-  std::cout << sc.name << ": " << std::fixed << std::setprecision(2) << r.simulated_s
-            << " s simulated in " << r.wall_s << " s (" << std::setprecision(0)
-            << r.simulated_s / r.wall_s << "x real time)\n";
-  for (const auto& a : r.agents) {
-    std::cout << "  " << std::left << std::setw(8) << a.name << std::scientific
-              << std::setprecision(3) << " error mean " << a.error.mean << " m, median "
-              << a.error.median << " m, IQR [" << a.error.q1 << ", " << a.error.q3
-              << "] m, outliers " << a.error.outliers << (a.diverged ? "  DIVERGED" : "") << "\n";
-  }
-  std::cout << "  report: " << (out / "report.md").string() << "\n";
-  bool diverged = false;
-  for (const auto& a : r.agents) {
-    diverged = diverged || a.diverged;
-  }
-  return diverged ? 3 : 0;
-}
+using antsm::sil::OutputMode;
 
 CLI::App* add_bus_load_command(CLI::App& app, antsm::protocol::BusConfig& bus, double& limit) {
   auto* c = app.add_subcommand("bus-load", "worst-case CAN bus load of one arm");
@@ -248,29 +62,22 @@ CLI::App* add_eds_command(CLI::App& app, EdsRequest& r) {
   return c;
 }
 
-int dispatch(int argc, char** argv) {
-  CLI::App app{"antsm: software-in-the-loop runs of the thesis's networked manipulators"};
-  app.require_subcommand(1);
-  std::string scenario;
-  std::vector<std::string> sets;
-  fs::path out;
-  bool no_plots = false;
-
+CLI::App* add_run_command(CLI::App& app, antsm::sil::RunRequest& rq, bool& no_plots) {
   auto* run = app.add_subcommand("run", "run one scenario and write its report");
-  run->add_option("scenario", scenario, "scenario file or bundled name")->required();
-  run->add_option("--set", sets, "override a key: dotted.key=value (repeatable)");
-  run->add_option("--out", out, "output folder (default out/<scenario name>)");
+  run->add_option("scenario", rq.scenario, "scenario file or bundled name")->required();
+  run->add_option("--set", rq.sets, "override a key: dotted.key=value (repeatable)");
+  run->add_option("--out", rq.out, "output folder (default out/<scenario name>)");
   run->add_flag("--no-plots", no_plots, "skip the PNG plots");
-  std::string only_case;
-  int run_jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-  run->add_option("--case", only_case, "run only the [[case]] of this name");
-  std::string capture;
-  run->add_option("--capture", capture,
+  rq.jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  run->add_option("--case", rq.only_case, "run only the [[case]] of this name");
+  run->add_option("--capture", rq.capture,
                   "each arm's CAN traffic to this pcap file, or candump log if it ends in .log");
-  run->add_option("--jobs", run_jobs, "cases run in parallel")->check(CLI::Range(1, 1024));
-  antsm::sil::SweepOptions sw;
-  std::vector<std::string> varies;
-  std::string shard = "1/1";
+  run->add_option("--jobs", rq.jobs, "cases run in parallel")->check(CLI::Range(1, 1024));
+  return run;
+}
+
+CLI::App* add_sweep_command(CLI::App& app, antsm::sil::SweepOptions& sw,
+                            std::vector<std::string>& varies, std::string& shard) {
   auto* sweep = app.add_subcommand("sweep", "run a scenario over a grid of values");
   sweep->add_option("scenario", sw.scenario, "scenario file or bundled name")->required();
   sweep->add_option("--vary", varies, "key=v1,v2,... (repeatable: Cartesian product)")->required();
@@ -283,62 +90,114 @@ int dispatch(int argc, char** argv) {
   sweep->add_option("--shard", shard, "K/N: run only the K-th of N interleaved slices");
   sweep->add_option("--out", sw.out, "output folder (default out/<scenario name>-sweep)");
   sweep->add_flag("--plots", sw.plots, "write plots for every run");
+  return sweep;
+}
 
+std::string version_text() {
+  return "antsm " + std::string(antsm::sil::antsm_version()) + " (git " +
+         std::string(antsm::sil::antsm_revision()) + ")";
+}
+
+// --quiet and --json are accepted before the subcommand and after it.
+void add_output_flags(CLI::App& app, bool& quiet, bool& json) {
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors")->configurable(false);
+  app.add_flag("--json", json,
+               "print one JSON object with the results (run, sweep, sweep-merge, check, list)")
+      ->configurable(false);
+}
+
+int dispatch(int argc, char** argv, bool& json) {
+  CLI::App app{"antsm: software-in-the-loop runs of the thesis's networked manipulators"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", version_text());
+  app.footer(
+      "Exit codes: 0 done; 1 a run could not finish; 2 rejected command line or scenario "
+      "(nothing run); 3 an agent diverged; 4 some cases or sweep runs failed.");
+  bool quiet = false;
+  add_output_flags(app, quiet, json);
+
+  antsm::sil::RunRequest rq;
+  bool no_plots = false;
+  auto* run = add_run_command(app, rq, no_plots);
+  antsm::sil::SweepOptions sw;
+  std::vector<std::string> varies;
+  std::string shard = "1/1";
+  auto* sweep = add_sweep_command(app, sw, varies, shard);
   auto* list = app.add_subcommand("list", "list the bundled scenarios");
   antsm::protocol::BusConfig bus;
   double bus_limit = 0.70;
   auto* bus_cmd = add_bus_load_command(app, bus, bus_limit);
   EdsRequest eds_request;
   auto* eds = add_eds_command(app, eds_request);
+  std::string scenario;
+  std::vector<std::string> sets;
   auto* check = add_check_command(app, scenario, sets);
+  antsm::sil::MergeRequest merge_request;
+  auto* merge = antsm::sil::add_merge_command(app, merge_request);
+  for (CLI::App* sub : {run, sweep, list, check, merge}) {
+    add_output_flags(*sub, quiet, json);
+  }
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    app.exit(e);
+    return antsm::sil::kExitRejected;
   }
+  const OutputMode mode = json ? OutputMode::kJson : quiet ? OutputMode::kQuiet : OutputMode::kText;
   if (*list) {
-    return cmd_list();
+    return antsm::sil::cmd_list(mode);
   }
   if (*bus_cmd) {
     return antsm::sil::print_bus_load(std::cout, bus, bus_limit);
   }
   if (*check) {
-    return cmd_check(scenario, sets);
+    return antsm::sil::cmd_check(scenario, sets, mode);
+  }
+  if (*merge) {
+    return antsm::sil::run_merge_command(merge_request, mode);
   }
   if (*eds) {
-    return cmd_eds(eds_request.device, eds_request.format, eds_request.out);
+    return antsm::sil::cmd_eds(eds_request.device, eds_request.format, eds_request.out);
   }
   if (*run) {
-    return cmd_run(scenario, sets, out, !no_plots, only_case, run_jobs, capture);
+    rq.plots = !no_plots;
+    return antsm::sil::cmd_run(rq, mode);
   }
-  sw.scenario = resolve_scenario(sw.scenario);
-  for (const auto& v : varies) {
-    sw.axes.push_back(antsm::sil::parse_vary(v));
+  try {
+    for (const auto& v : varies) {
+      sw.axes.push_back(antsm::sil::parse_vary(v));
+    }
+    antsm::sil::parse_shard(shard, sw.shard_index, sw.shard_count);
+  } catch (const std::exception& e) {
+    throw antsm::sil::Rejected(e.what());
   }
-  antsm::sil::parse_shard(shard, sw.shard_index, sw.shard_count);
-  if (sw.out.empty()) {
-    const Scenario sc = antsm::sil::load_scenario(sw.scenario, sw.sets);
-    sw.out = fs::path("out") / (sc.name + "-sweep" +
-                                (sw.shard_count > 1 ? "-shard" + std::to_string(sw.shard_index) +
-                                                          "of" + std::to_string(sw.shard_count)
-                                                    : ""));
+  return antsm::sil::cmd_sweep(sw, mode);
+}
+
+// An error ends the tool with its message on standard error (and, with --json, as JSON on
+// standard output, so a script reading it always gets an object).
+int fail(const std::string& message, int code, bool json) {
+  std::cerr << "antsm: " << message << "\n";
+  if (json) {
+    std::cout << toml::json_formatter{toml::table{{"error", message}, {"exit_code", code}}} << "\n";
   }
-  const int failures = antsm::sil::run_sweep(sw);
-  std::cout << "sweep: " << (sw.out / "table.md").string()
-            << (failures > 0 ? " (with failures)" : "") << "\n";
-  return failures > 0 ? 4 : 0;
+  return code;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  bool json = false;
   try {
-    return dispatch(argc, argv);
+    return dispatch(argc, argv, json);
+  } catch (const antsm::sil::Rejected& e) {
+    return fail(e.what(), antsm::sil::kExitRejected, json);
   } catch (const std::exception& e) {
-    std::cerr << "antsm: " << e.what() << "\n";
+    return fail(e.what(), antsm::sil::kExitFailed, json);
   } catch (...) {
-    std::cerr << "antsm: unknown error\n";
+    return fail("unknown error", antsm::sil::kExitFailed, json);
   }
-  return 2;
 }

@@ -6,17 +6,13 @@
 #include "sil/scenario/toml_reader.hpp"
 #include "sil/sim/simulation.hpp"
 #include "sil/tool/batch.hpp"
+#include "sil/tool/sweep_table.hpp"
 
 #include <algorithm>
-#include <array>
-#include <atomic>
-#include <cmath>
 #include <iomanip>
 #include <iostream>
-#include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 namespace antsm::sil {
 
@@ -30,17 +26,6 @@ struct RunPlan {
 };
 
 using RunOutcome = BatchOutcome;
-
-std::string csv_escape(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) {
-    return s;
-  }
-  std::string out = "\"";
-  for (const char c : s) {
-    out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  }
-  return out + "\"";
-}
 
 std::string number(double v) {
   std::ostringstream s;
@@ -90,8 +75,13 @@ void parse_shard(const std::string& text, int& index, int& count) {
     if (slash == std::string::npos) {
       throw std::invalid_argument("");
     }
-    index = std::stoi(text.substr(0, slash));
-    count = std::stoi(text.substr(slash + 1));
+    std::size_t used_k = 0;
+    std::size_t used_n = 0;
+    index = std::stoi(text.substr(0, slash), &used_k);
+    count = std::stoi(text.substr(slash + 1), &used_n);
+    if (used_k != slash || slash + 1 + used_n != text.size()) {
+      throw std::invalid_argument("");
+    }
   } catch (const std::exception&) {
     throw std::invalid_argument("--shard " + text + ": expected K/N, e.g. 2/4");
   }
@@ -100,28 +90,39 @@ void parse_shard(const std::string& text, int& index, int& count) {
   }
 }
 
+std::size_t sweep_run_count(const std::vector<SweepAxis>& axes, int repeat) {
+  std::size_t total = static_cast<std::size_t>(std::max(repeat, 0));
+  for (const auto& a : axes) {
+    total *= a.values.size();
+  }
+  return total;
+}
+
+RunPoint sweep_run_point(const std::vector<SweepAxis>& axes, int repeat, std::uint64_t base_seed,
+                         std::size_t index) {
+  const auto repeats = static_cast<std::size_t>(std::max(repeat, 1));
+  RunPoint p;
+  p.repeat = static_cast<int>(index % repeats);
+  p.seed = base_seed + static_cast<std::uint64_t>(p.repeat);
+  p.values.resize(axes.size());
+  std::size_t rest = index / repeats;
+  for (std::size_t a = axes.size(); a-- > 0;) {
+    p.values[a] = axes[a].values[rest % axes[a].values.size()];
+    rest /= axes[a].values.size();
+  }
+  return p;
+}
+
 namespace {
 
 // Every (grid point, repeat) pair in a fixed order; a shard keeps every N-th from K-1.
 std::vector<RunPlan> plan_runs(const SweepOptions& o, std::uint64_t base_seed) {
-  std::size_t total = 1;
-  for (const auto& a : o.axes) {
-    total *= a.values.size();
-  }
   std::vector<RunPlan> plans;
-  std::size_t index = 0;
-  for (std::size_t combo = 0; combo < total; ++combo) {
-    std::vector<std::string> values(o.axes.size());
-    std::size_t rest = combo;
-    for (std::size_t a = o.axes.size(); a-- > 0;) {
-      values[a] = o.axes[a].values[rest % o.axes[a].values.size()];
-      rest /= o.axes[a].values.size();
-    }
-    for (int r = 0; r < o.repeat; ++r, ++index) {
-      if (static_cast<int>(index % static_cast<std::size_t>(o.shard_count)) == o.shard_index - 1) {
-        plans.push_back({index, values, r, base_seed + static_cast<std::uint64_t>(r)});
-      }
-    }
+  const std::size_t total = sweep_run_count(o.axes, o.repeat);
+  const auto shards = static_cast<std::size_t>(o.shard_count);
+  for (auto index = static_cast<std::size_t>(o.shard_index - 1); index < total; index += shards) {
+    RunPoint p = sweep_run_point(o.axes, o.repeat, base_seed, index);
+    plans.push_back({index, std::move(p.values), p.repeat, p.seed});
   }
   return plans;
 }
@@ -140,91 +141,71 @@ std::vector<RunOutcome> execute_all(const SweepOptions& o, const std::vector<Run
   return run_batch(o.scenario, jobs, o.jobs, o.plots, o.progress, "sweep");
 }
 
-bool in_markdown(const std::string& key) {
-  constexpr std::array<const char*, 4> kShown{".error.mean", ".error.median", ".error.iqr",
-                                              ".error.outliers"};
-  return std::any_of(kShown.begin(), kShown.end(),
-                     [&](const char* m) { return key.find(m) != std::string::npos; });
+// The runs as table rows. Metric columns: those of the first successful run (all runs share
+// the scenario's layout); a failed run's metric cells are empty.
+SweepTable sweep_table(const SweepOptions& o, const std::vector<RunPlan>& plans,
+                       const std::vector<RunOutcome>& outcomes) {
+  SweepTable t;
+  t.axes = o.axes.size();
+  t.header.emplace_back("run");
+  for (const auto& a : o.axes) {
+    t.header.push_back(a.key);
+  }
+  t.header.insert(t.header.end(), {"repeat", "seed", "status"});
+  const auto first_ok =
+      std::find_if(outcomes.begin(), outcomes.end(), [](const RunOutcome& out) { return out.ok; });
+  std::vector<std::string> metric_keys;
+  if (first_ok != outcomes.end()) {
+    for (const auto& [key, value] : first_ok->metrics) {
+      metric_keys.push_back(key);
+    }
+  }
+  t.header.insert(t.header.end(), metric_keys.begin(), metric_keys.end());
+  for (std::size_t k = 0; k < plans.size(); ++k) {
+    const RunPlan& p = plans[k];
+    const RunOutcome& out = outcomes[k];
+    std::vector<std::string> row{std::to_string(p.index)};
+    row.insert(row.end(), p.values.begin(), p.values.end());
+    row.insert(row.end(), {std::to_string(p.repeat), std::to_string(p.seed),
+                           out.ok ? std::string("ok") : "failed: " + out.error});
+    for (const auto& key : metric_keys) {
+      const auto it = out.metrics.find(key);
+      row.push_back(it != out.metrics.end() ? number(it->second) : "");
+    }
+    t.rows.push_back(std::move(row));
+    t.folders.push_back("runs/" + std::to_string(p.index));
+  }
+  return t;
 }
 
-std::string lookup(const RunOutcome& out, const std::string& key, const char* missing) {
-  const auto it = out.metrics.find(key);
-  return it != out.metrics.end() ? number(it->second) : missing;
-}
-
-// Writes table.csv (every metric) and table.md (the headline error statistics); returns the
-// number of failed runs.
+// Writes table.csv, table.md and sweep.toml; returns the number of failed runs.
 int write_tables(const SweepOptions& o, const Scenario& base, const std::vector<RunPlan>& plans,
                  const std::vector<RunOutcome>& outcomes) {
-  // Metric columns: those of the first successful run (all runs share the scenario layout).
-  std::vector<std::string> metric_keys;
-  for (const auto& out : outcomes) {
-    if (out.ok) {
-      for (const auto& [k, v] : out.metrics) {
-        metric_keys.push_back(k);
-      }
-      break;
-    }
-  }
-  std::ostringstream csv;
-  std::ostringstream md;
-  csv << "run";
-  md << "| run |";
-  for (const auto& a : o.axes) {
-    csv << "," << csv_escape(a.key);
-    md << " " << a.key << " |";
-  }
-  csv << ",repeat,seed,status";
-  md << " repeat | seed |";
-  std::vector<std::string> md_keys;
-  for (const auto& k : metric_keys) {
-    csv << "," << csv_escape(k);
-    if (in_markdown(k)) {
-      md_keys.push_back(k);
-      md << " " << k << " |";
-    }
-  }
-  csv << "\n";
-  md << "\n|";
-  for (std::size_t c = 0; c < 3 + o.axes.size() + md_keys.size(); ++c) {
-    md << " --- |";
-  }
-  md << "\n";
   int failures = 0;
   for (std::size_t k = 0; k < plans.size(); ++k) {
-    const auto& p = plans[k];
-    const auto& out = outcomes[k];
-    csv << p.index;
-    md << "| " << p.index << " |";
-    for (const auto& v : p.values) {
-      csv << "," << csv_escape(v);
-      md << " " << v << " |";
-    }
-    csv << "," << p.repeat << "," << p.seed << "," << csv_escape(out.ok ? "ok" : out.error);
-    md << " " << p.repeat << " | " << p.seed << " |";
-    for (const auto& key : metric_keys) {
-      csv << "," << lookup(out, key, "");
-    }
-    for (const auto& key : md_keys) {
-      md << " " << lookup(out, key, "failed") << " |";
-    }
-    csv << "\n";
-    md << "\n";
-    if (!out.ok) {
+    if (!outcomes[k].ok) {
       ++failures;
-      std::cerr << "antsm sweep: run " << p.index << " failed: " << out.error << "\n";
+      std::cerr << "antsm sweep: run " << plans[k].index << " failed: " << outcomes[k].error
+                << "\n";
     }
   }
-  std::ostringstream header;
-  header << "# Sweep of " << base.name << "\n\nScenario `" << o.scenario << "`";
+  const SweepManifest manifest{base.name,     o.scenario,    o.sets,
+                               o.axes,        o.repeat,      base.seed,
+                               o.shard_index, o.shard_count, sweep_run_count(o.axes, o.repeat)};
+  std::ostringstream preamble;
+  preamble << "# Sweep of " << base.name << "\n\nScenario `" << o.scenario << "`";
   if (o.shard_count > 1) {
-    header << ", shard " << o.shard_index << " of " << o.shard_count;
+    preamble << ", shard " << o.shard_index << " of " << o.shard_count << " (runs i with i mod "
+             << o.shard_count << " = " << o.shard_index - 1 << " of " << manifest.runs << ")";
   }
-  header << "; " << plans.size() << " runs, " << failures << " failed. All metrics are in "
-         << "`table.csv`; each run's outputs are in `runs/<run>/`.\n\n";
+  preamble << "; " << plans.size() << " runs, " << failures << " failed.";
+  const SweepTable table = sweep_table(o, plans, outcomes);
+  const std::string csv = sweep_csv(table);
+  const std::string md = sweep_markdown(table, preamble.str());
   std::filesystem::create_directories(o.out);
-  write_file_atomically(o.out / "table.csv", csv.str());
-  write_file_atomically(o.out / "table.md", header.str() + md.str());
+  write_file_atomically(o.out / "table.csv", csv);
+  write_file_atomically(o.out / "table.md", md);
+  write_file_atomically(o.out / "sweep.toml", manifest_toml(manifest));
   return failures;
 }
 

@@ -1,8 +1,16 @@
 // `antsm sweep`: the Cartesian product of --vary values (each a TOML literal), repeated
 // --repeat times with seeds seed, seed+1, ...; --jobs runs in parallel on local cores and
 // --shard K/N keeps only runs whose index i satisfies i mod N = K-1, so N machines with any
-// batch system cover a sweep between them. Writes one row per run to table.csv and table.md.
+// batch system cover a sweep between them (`antsm sweep-merge`, sweep_merge.hpp, joins them).
+// Writes into --out:
+//   table.csv   one row per run: run, the varied keys, repeat, seed, status, every metric
+//   table.md    the same rows with a few headline columns (sweep_markdown below)
+//   sweep.toml  what was swept (scenario, sets, axes, repeat, seed, shard K of N, total runs),
+//               so a merge can check that its shards belong together and find missing runs
+//   runs/<run>/ each run's outputs
 #pragma once
+
+#include "sil/tool/sweep_table.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -10,11 +18,6 @@
 #include <vector>
 
 namespace antsm::sil {
-
-struct SweepAxis {
-  std::string key;
-  std::vector<std::string> values;  // TOML literals
-};
 
 struct SweepOptions {
   std::string scenario;
@@ -37,5 +40,16 @@ void parse_shard(const std::string& text, int& index, int& count);
 
 // Runs the sweep; returns the number of failed runs (each failure is also in the table).
 int run_sweep(const SweepOptions& options);
+
+// Run numbering: the grid points in row-major order of the axes (the last --vary changes
+// fastest), the repeats of one point consecutive; run i has seed base_seed + its repeat.
+struct RunPoint {
+  std::vector<std::string> values;  // one per axis
+  int repeat = 0;
+  std::uint64_t seed = 0;
+};
+std::size_t sweep_run_count(const std::vector<SweepAxis>& axes, int repeat);
+RunPoint sweep_run_point(const std::vector<SweepAxis>& axes, int repeat, std::uint64_t base_seed,
+                         std::size_t index);
 
 }  // namespace antsm::sil

@@ -6,10 +6,10 @@
 // command PDO through the loopback bus and the nodes) without the plant, as frames per
 // second. BM_SilThesisCase: a chapter-6 and a chapter-7 case end to end, through the nodes and
 // direct. Command: `make bench`.
-#include "sil/common/source_dir.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/node_bus.hpp"
 #include "sil/sim/simulation.hpp"
+#include "tests/support/source_dir.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -20,6 +20,8 @@ add_executable(antsm_component_tests
   test_smms_simulation.cpp
   test_smms_report.cpp
   test_plotter.cpp
+  test_sweep_merge.cpp
+  test_column_schema.cpp
 )
 target_precompile_headers(antsm_component_tests PRIVATE <gtest/gtest.h> <Eigen/Core>
                           <Eigen/Geometry>)

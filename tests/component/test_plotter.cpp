@@ -1,10 +1,10 @@
 // The figures of a run (sil/report/plotter.hpp): what the kinds ask for, and one plotter
 // process drawing them all from one CSV, with nothing half-written on failure.
-#include "sil/common/source_dir.hpp"
 #include "sil/report/csv_table.hpp"
 #include "sil/report/plotter.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/run_kind.hpp"
+#include "tests/support/source_dir.hpp"
 
 #include "tests/support/scratch_path.hpp"
 

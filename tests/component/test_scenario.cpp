@@ -1,8 +1,8 @@
 // Scenario validation: every bad input is rejected with the file, the line, the dotted key,
 // the value and what was expected; every bundled scenario is valid.
-#include "sil/common/source_dir.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/scenario/toml_reader.hpp"
+#include "tests/support/source_dir.hpp"
 
 #include <gtest/gtest.h>
 

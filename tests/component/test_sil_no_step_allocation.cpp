@@ -1,9 +1,9 @@
 // DESIGN.md: "The SIL may allocate during set-up, never inside a step." Proof: the number of
 // allocations a run makes does not depend on its length, so the control periods themselves
 // make none (what remains is the set-up of the results at the end of the run).
-#include "sil/common/source_dir.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/simulation.hpp"
+#include "tests/support/source_dir.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
-#include "sil/common/source_dir.hpp"
 #include "sil/report/run_report.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/simulation.hpp"
+#include "tests/support/source_dir.hpp"
 
 #include "tests/support/scratch_path.hpp"
 

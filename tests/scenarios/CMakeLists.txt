@@ -12,7 +12,7 @@ add_executable(antsm_scenario_specs
   spec_node_wiring.cpp
 )
 target_include_directories(antsm_scenario_specs PRIVATE "${PROJECT_SOURCE_DIR}")
-target_link_libraries(antsm_scenario_specs PRIVATE antsm_sil Catch2::Catch2 antsm_warnings
+target_link_libraries(antsm_scenario_specs PRIVATE antsm_sil antsm_source_dir Catch2::Catch2 antsm_warnings
                       antsm_sanitizers)
 # Catch2's runner instantiates libstdc++'s <regex>, where GCC 12 with the sanitizers reports a
 # -Wmaybe-uninitialized false positive inside std::function; the specs themselves keep it.

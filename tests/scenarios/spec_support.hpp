@@ -2,11 +2,11 @@
 // the outputs under the build tree for inspection when a spec fails.
 #pragma once
 
-#include "sil/common/source_dir.hpp"
 #include "sil/report/case_report.hpp"
 #include "sil/report/run_report.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/simulation.hpp"
+#include "tests/support/source_dir.hpp"
 
 #include <filesystem>
 #include <memory>

@@ -6,8 +6,8 @@
 
 #include "firmware/model/phantom_omni.hpp"
 #include "firmware/model/two_link_planar.hpp"
-#include "sil/common/source_dir.hpp"
 #include "sil/plant/arm_plant.hpp"
+#include "tests/support/source_dir.hpp"
 
 #include <mujoco/mujoco.h>
 

@@ -183,7 +183,8 @@ std::string KindOf<ConsensusSpec>::report(const Scenario& sc, const RunResult& r
       m << "\n![energy](energy.png)\n";
     }
   }
-  m << "\nFiles: `timeseries.csv` (time series), `summary.json` (all figures above).\n";
+  m << "\nFiles: `timeseries.csv` (time series; units in `timeseries.schema.json`), `summary.json` "
+       "(all figures above), `run.mat` (the time series and the summary for MATLAB / Octave).\n";
   return m.str();
 }
 

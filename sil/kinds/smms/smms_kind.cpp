@@ -199,7 +199,8 @@ std::string KindOf<SmmsSpec>::report(const Scenario& sc, const RunResult& r,
       m << "\n![" << p.file.substr(0, p.file.size() - 4) << "](" << p.file << ")\n";
     }
   }
-  m << "\nFiles: `timeseries.csv` (time series), `summary.json` (all figures above).\n";
+  m << "\nFiles: `timeseries.csv` (time series; units in `timeseries.schema.json`), `summary.json` "
+       "(all figures above), `run.mat` (the time series and the summary for MATLAB / Octave).\n";
   return m.str();
 }
 

@@ -194,7 +194,8 @@ std::string KindOf<TeleopSpec>::report(const Scenario& sc, const RunResult& r,
     m << "\n## Plots\n\n![tracking](tracking.png)\n\n![errors](errors.png)\n\n"
       << "![forces](forces.png)\n\n![torques](torques.png)\n\n![network](network.png)\n";
   }
-  m << "\nFiles: `timeseries.csv` (time series), `summary.json` (all figures above).\n";
+  m << "\nFiles: `timeseries.csv` (time series; units in `timeseries.schema.json`), `summary.json` "
+       "(all figures above), `run.mat` (the time series and the summary for MATLAB / Octave).\n";
   return m.str();
 }
 

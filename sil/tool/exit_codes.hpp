@@ -1,0 +1,27 @@
+// The exit codes of the antsm tool (README, "The antsm tool"), one meaning each.
+#pragma once
+
+#include <stdexcept>
+
+namespace antsm::sil {
+
+// 0: done; every output written.
+inline constexpr int kExitOk = 0;
+// 1: a run started and could not finish: an output that could not be written, a data file that
+// could not be read, the nodes not coming up.
+inline constexpr int kExitFailed = 1;
+// 2: the command line or the scenario was rejected; nothing was run.
+inline constexpr int kExitRejected = 2;
+// 3: the run finished and its outputs are written, but an agent diverged.
+inline constexpr int kExitDiverged = 3;
+// 4: some [[case]] or sweep runs failed; the others and the table are written.
+inline constexpr int kExitSomeFailed = 4;
+
+// Thrown for what kExitRejected means: a scenario, an override or an option refused before
+// anything runs.
+class Rejected : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace antsm::sil
