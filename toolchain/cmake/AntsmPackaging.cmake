@@ -5,7 +5,7 @@
 #   share/antsm/            the data the tool reads (sil/common/data_dir.hpp): scenarios/,
 #                           plot_timeseries.py, mjcf/, eds/, wireshark/antsm_pdo.lua
 #   share/doc/antsm/        README.md, copyright, changelog.gz
-#   share/man/man1/         antsm.1.gz
+#   share/man/man1/         antsm.1.gz and one page per node program
 include(GNUInstallDirs)
 
 set(antsm_programs antsm antsm-canopen-bridge)
@@ -46,8 +46,12 @@ set(ANTSM_PACKAGE_MAINTAINER "antsm maintainers <maintainers@antsm.example>"
 configure_file("${PROJECT_SOURCE_DIR}/sil/packaging/changelog.in"
                "${CMAKE_BINARY_DIR}/generated/changelog" @ONLY)
 set(antsm_doc_source_changelog "${CMAKE_BINARY_DIR}/generated/changelog")
-set(antsm_doc_source_antsm.1 "${PROJECT_SOURCE_DIR}/sil/packaging/antsm.1")
-foreach(doc changelog antsm.1)
+set(antsm_man_pages antsm.1 antsm-canopen-bridge.1 antsm-vcan-arm.1 antsm-vcan-joints.1
+    antsm-vcan-canopen.1)
+foreach(page IN LISTS antsm_man_pages)
+  set(antsm_doc_source_${page} "${PROJECT_SOURCE_DIR}/sil/packaging/${page}")
+endforeach()
+foreach(doc changelog ${antsm_man_pages})
   add_custom_command(OUTPUT "${antsm_pkg_out}/${doc}.gz"
                      COMMAND "${CMAKE_COMMAND}" -E make_directory "${antsm_pkg_out}"
                      COMMAND "${CMAKE_COMMAND}" -E copy "${antsm_doc_source_${doc}}"
@@ -56,11 +60,12 @@ foreach(doc changelog antsm.1)
                      DEPENDS "${antsm_doc_source_${doc}}"
                      COMMENT "antsm: ${doc}.gz" VERBATIM)
 endforeach()
-add_custom_target(antsm_package_docs ALL
-                  DEPENDS "${antsm_pkg_out}/changelog.gz" "${antsm_pkg_out}/antsm.1.gz")
+list(TRANSFORM antsm_man_pages APPEND ".gz" OUTPUT_VARIABLE antsm_man_files)
+list(TRANSFORM antsm_man_files PREPEND "${antsm_pkg_out}/")
+add_custom_target(antsm_package_docs ALL DEPENDS "${antsm_pkg_out}/changelog.gz" ${antsm_man_files})
 install(FILES "${PROJECT_SOURCE_DIR}/README.md" "${PROJECT_SOURCE_DIR}/sil/packaging/copyright"
               "${antsm_pkg_out}/changelog.gz" DESTINATION "${antsm_doc}")
-install(FILES "${antsm_pkg_out}/antsm.1.gz" DESTINATION "${CMAKE_INSTALL_MANDIR}/man1")
+install(FILES ${antsm_man_files} DESTINATION "${CMAKE_INSTALL_MANDIR}/man1")
 
 # CPack: one binary .deb for this machine's architecture.
 set(CPACK_GENERATOR "DEB")
