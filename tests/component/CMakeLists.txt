@@ -35,6 +35,11 @@ target_link_libraries(antsm_sil_no_step_allocation_test PRIVATE antsm_sil antsm_
                       antsm_warnings antsm_sanitizers)
 gtest_discover_tests(antsm_sil_no_step_allocation_test PROPERTIES LABELS "component")
 
+# The tool's surface for people and scripts: --version, exit codes, --json, --quiet, `list`.
+add_test(NAME antsm_cli_surface
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py" $<TARGET_FILE:antsm>)
+set_tests_properties(antsm_cli_surface PROPERTIES LABELS "component")
+
 # `antsm run --capture` read back by tshark's CANopen dissector.
 add_test(NAME can_capture_decodes_in_tshark
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_capture.sh" $<TARGET_FILE:antsm>)
