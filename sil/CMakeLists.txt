@@ -35,6 +35,7 @@ add_library(antsm_sil STATIC
   report/phase_lag.cpp
   report/plotter.cpp
   report/report_format.cpp
+  report/run_folder.cpp
   report/run_report.cpp
   scenario/arm_loader.cpp
   scenario/case_loader.cpp

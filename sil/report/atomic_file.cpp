@@ -1,6 +1,10 @@
 #include "sil/report/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <stdexcept>
 #include <system_error>
@@ -33,6 +37,7 @@ void AtomicFile::commit() {
     throw std::runtime_error("write failed for " + target_.string());
   }
   out_.close();
+  sync_to_disk(tmp_);
   std::error_code ec;
   std::filesystem::rename(tmp_, target_, ec);
   if (ec) {
@@ -40,12 +45,27 @@ void AtomicFile::commit() {
                              ec.message());
   }
   committed_ = true;
+  sync_to_disk(target_.has_parent_path() ? target_.parent_path() : ".");
 }
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
   AtomicFile f(path);
   f.stream() << text;
   f.commit();
+}
+
+void sync_to_disk(const std::filesystem::path& path) {
+  // O_RDONLY: Linux syncs a file's data through any descriptor, and a folder opens no other way.
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-vararg,hicpp-vararg): open(2) is variadic
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const int err = errno;
+    if (fd >= 0) {
+      ::close(fd);
+    }
+    throw std::runtime_error("cannot sync " + path.string() + " to disk: " + std::strerror(err));
+  }
+  ::close(fd);
 }
 
 }  // namespace antsm::sil

@@ -1,6 +1,7 @@
 // Output files that are either complete or absent: data goes to a temporary file next to the
-// target, which is renamed over the target only after a successful flush. A crash or error
-// mid-write leaves the previous file (if any) untouched and no partial file behind.
+// target (TARGET.tmp.<pid>), which is fsynced and renamed over the target only after a
+// successful flush, and the folder is fsynced after the rename. A crash or error mid-write
+// leaves the previous file (if any) untouched and no partial file behind.
 #pragma once
 
 #include <filesystem>
@@ -22,7 +23,7 @@ class AtomicFile {
   const std::filesystem::path& target() const { return target_; }
   const std::filesystem::path& temporary() const { return tmp_; }
 
-  // Flushes, closes and renames into place; throws std::runtime_error naming the file.
+  // Flushes, closes, syncs and renames into place; throws std::runtime_error naming the file.
   void commit();
 
  private:
@@ -34,5 +35,8 @@ class AtomicFile {
 
 // Writes text to path atomically.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
+
+// fsync of a file or a folder (its entries); throws std::runtime_error naming the path.
+void sync_to_disk(const std::filesystem::path& path);
 
 }  // namespace antsm::sil

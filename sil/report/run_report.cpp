@@ -1,10 +1,12 @@
 #include "sil/report/run_report.hpp"
 
+#include "sil/common/interrupt.hpp"
 #include "sil/report/atomic_file.hpp"
 #include "sil/report/column_schema.hpp"
 #include "sil/report/mat_file.hpp"
 #include "sil/report/plotter.hpp"
 #include "sil/report/report_format.hpp"
+#include "sil/report/run_folder.hpp"
 #include "sil/sim/run_kind.hpp"
 
 #include <toml++/toml.h>
@@ -241,20 +243,30 @@ void write_run_outputs(const Scenario& sc, const RunResult& r, const CsvTable& t
                        const std::filesystem::path& dir, bool plots, Plotter* plotter) {
   // The schema first: a column without units fails before any file is written.
   const std::vector<ColumnSchema> schema = column_schema(schema_context(sc), timeseries.columns());
-  std::filesystem::create_directories(dir);
-  timeseries.write(dir / "timeseries.csv");
-  write_file_atomically(dir / "timeseries.schema.json", schema_json(sc, schema));
-  write_file_atomically(dir / "summary.json", summary_json(sc, r));
-  write_run_mat(dir / "run.mat", sc, r, timeseries, schema);
+  StagedFolder folder(dir);  // dir itself changes only at commit()
+  const std::filesystem::path& d = folder.path();
+  timeseries.write(d / "timeseries.csv");
+  write_file_atomically(d / "timeseries.schema.json", schema_json(sc, schema));
+  write_file_atomically(d / "summary.json", summary_json(sc, r));
+  write_run_mat(d / "run.mat", sc, r, timeseries, schema);
   if (plots) {
     const auto figures = kind_of(sc).plots(sc, timeseries.columns());
-    if (plotter != nullptr) {
-      plotter->draw(dir / "timeseries.csv", dir, figures, sc.metrics_from_s, sc.metrics_to_s);
-    } else {
-      draw_figures(dir / "timeseries.csv", dir, figures, sc.metrics_from_s, sc.metrics_to_s);
+    try {
+      if (plotter != nullptr) {
+        plotter->draw(d / "timeseries.csv", d, figures, sc.metrics_from_s, sc.metrics_to_s);
+      } else {
+        draw_figures(d / "timeseries.csv", d, figures, sc.metrics_from_s, sc.metrics_to_s);
+      }
+    } catch (const Interrupted&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw std::runtime_error("the run's plots for " + dir.string() +
+                               " (left as it was): " + e.what());
     }
   }
-  write_file_atomically(dir / "report.md", report_markdown(sc, r, plots));
+  write_file_atomically(d / "report.md", report_markdown(sc, r, plots));
+  throw_if_interrupted();  // a run still in flight at a signal is abandoned, even this late
+  folder.commit();
 }
 
 void write_run_outputs(const Simulation& sim, const std::filesystem::path& dir, bool plots,

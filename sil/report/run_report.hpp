@@ -1,4 +1,5 @@
-// Everything a run leaves in its output folder, each file written atomically:
+// Everything a run leaves in its output folder, which is complete or absent (run_folder.hpp:
+// built under a temporary name, then put in place, replacing an earlier run's):
 //   timeseries.csv  time series (time, joints, task-space positions, errors, torques,
 //                   per-link equivalent delays and loss flags)
 //   timeseries.schema.json  unit and meaning of every column (column_schema.hpp)
@@ -25,8 +26,10 @@ std::map<std::string, double> summary_values(const Scenario& sc, const RunResult
 std::string summary_json(const Scenario& sc, const RunResult& r);
 std::string report_markdown(const Scenario& sc, const RunResult& r, bool with_plots);
 
-// Writes all outputs into dir (created if needed). Plots only when plots is true; with a
-// plotter (started before the run, plotter.hpp) the figures are drawn by it.
+// Writes all outputs into dir (created, or an earlier run's replaced: run_folder.hpp). Plots
+// only when plots is true; with a plotter (started before the run, plotter.hpp) the figures
+// are drawn by it. Throws, leaving dir as it was, on any failure and on a signal
+// (interrupt.hpp: Interrupted).
 void write_run_outputs(const Scenario& sc, const RunResult& r, const CsvTable& timeseries,
                        const std::filesystem::path& dir, bool plots, Plotter* plotter = nullptr);
 void write_run_outputs(const Simulation& sim, const std::filesystem::path& dir, bool plots,

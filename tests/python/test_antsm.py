@@ -109,6 +109,24 @@ def test_run_folder_equals_the_cli_folder(runs):
     assert without_wall_clock(py_summary) == without_wall_clock(cli_summary)
 
 
+def test_write_replaces_an_earlier_run_whole_and_refuses_other_folders(runs, tmp_path):
+    run, _, _ = runs
+    earlier = tmp_path / "earlier"
+    earlier.mkdir()
+    (earlier / "summary.json").write_text("old\n")
+    (earlier / "stale.png").write_text("old\n")
+    run.write(earlier)
+    assert not (earlier / "stale.png").exists()
+    assert (earlier / "summary.json").read_text() != "old\n"
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("mine\n")
+    with pytest.raises(RuntimeError, match="not an earlier run's"):
+        run.write(mine)
+    assert [p.name for p in mine.iterdir()] == ["notes.txt"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["earlier", "mine"]  # no temporaries
+
+
 def test_summary_equals_summary_json(runs):
     run, cli_dir, py_dir = runs
     # The module's own folder holds the same run: every figure equal, wall clock included.
