@@ -66,6 +66,7 @@ add_library(antsm_sil STATIC
   tool/commands.cpp
   tool/scenario_list.cpp
   tool/run_scenario.cpp
+  tool/preflight.cpp
   tool/progress.cpp
   tool/sweep.cpp
   tool/sweep_merge.cpp

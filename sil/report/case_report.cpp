@@ -37,7 +37,7 @@ const ThesisReference* reference(const CaseSpec& c, const std::string& metric) {
 
 std::string value(const CaseResult& r, const std::string& key) {
   if (!r.ok) {
-    return "failed";
+    return r.interrupted ? "interrupted" : "failed";
   }
   const auto it = r.metrics.find(key);
   return it == r.metrics.end() ? "missing" : num(it->second);
@@ -115,7 +115,11 @@ void write_group_header(std::ostringstream& m, const Scenario& base, const std::
 
 void write_case_row(std::ostringstream& m, const Scenario& base, const CaseSpec& c,
                     const CaseResult& r, const std::vector<std::string>& metrics) {
-  m << "| [" << c.name << "](" << r.dir.generic_string() << "/report.md) |";
+  if (r.ok) {
+    m << "| [" << c.name << "](" << r.dir.generic_string() << "/report.md) |";
+  } else {
+    m << "| " << c.name << " |";  // no folder to link
+  }
   for (const auto& metric : metrics) {
     if (group_has_reference(base, c.group, metric)) {
       const ThesisReference* ref = reference(c, metric);
@@ -167,11 +171,21 @@ std::string case_report_markdown(const Scenario& base, const std::vector<CaseRes
   if (!base.report.note.empty()) {
     m << base.report.note << "\n\n";
   }
+  std::string unfinished;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (results[i].interrupted) {
+      unfinished += (unfinished.empty() ? "" : ", ") + base.cases[i].name;
+    }
+  }
+  if (!unfinished.empty()) {
+    m << "**Incomplete:** the run was interrupted; these cases did not finish (no folder): "
+      << unfinished << ".\n\n";
+  }
   for (const auto& g : case_groups(base)) {
     write_group_table(m, base, results, g);
   }
   for (std::size_t i = 0; i < results.size(); ++i) {
-    if (!results[i].ok) {
+    if (!results[i].ok && !results[i].interrupted) {
       m << "**" << base.cases[i].name << " failed:** " << results[i].error << "\n\n";
     }
   }

@@ -14,6 +14,7 @@ namespace antsm::sil {
 
 struct CaseResult {
   bool ok = false;
+  bool interrupted = false;  // not finished for a signal: the report says it is incomplete
   std::string error;
   std::map<std::string, double> metrics;  // summary_values() of the case's run
   std::filesystem::path dir;              // the case's output folder, relative to the report

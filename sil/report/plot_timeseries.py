@@ -32,6 +32,7 @@ import argparse
 import csv
 import json
 import os
+import signal
 import sys
 import warnings
 
@@ -243,6 +244,7 @@ def draw_all(figures, header, table, window):
         sys.stderr.flush()
         pid = os.fork()
         if pid == 0:
+            signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a worker just ends
             status = 1
             try:
                 for fig_spec in share:
@@ -255,6 +257,7 @@ def draw_all(figures, header, table, window):
             finally:
                 os._exit(status)
         pids.append(pid)
+        WORKERS.append(pid)
     failed = False
     try:
         for fig_spec in shares[0]:
@@ -282,7 +285,23 @@ def warm_up():
     plt.close(fig)
 
 
+WORKERS = []  # the forked workers' pids, for on_terminate
+
+
+def on_terminate(signum, _frame):
+    """antsm ends the plotter's process group on a signal (the workers get it too and die at
+    once): the plotter reaps every worker before it exits, so none outlives it."""
+    for pid in WORKERS:
+        try:
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+        except (ProcessLookupError, ChildProcessError):
+            pass  # already reaped by draw_all
+    os._exit(128 + signum)
+
+
 def main():
+    signal.signal(signal.SIGTERM, on_terminate)
     ap = argparse.ArgumentParser()
     src = ap.add_mutually_exclusive_group(required=True)
     src.add_argument("--job", help="the plot job (JSON) of one run")

@@ -1,6 +1,7 @@
 #include "sil/report/plotter.hpp"
 
 #include "sil/common/data_dir.hpp"
+#include "sil/common/interrupt.hpp"
 #include "sil/report/atomic_file.hpp"
 
 #include <spawn.h>
@@ -11,12 +12,15 @@
 
 #include <array>
 #include <cerrno>
+#include <chrono>
 #include <csignal>  // kill (POSIX)
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <thread>
 
 namespace antsm::sil {
 
@@ -80,6 +84,12 @@ Plotter::Plotter() {
   posix_spawn_file_actions_t actions{};
   ::posix_spawn_file_actions_init(&actions);
   ::posix_spawn_file_actions_adddup2(&actions, fds[1], STDIN_FILENO);
+  // Its own process group: a terminal's Ctrl-C reaches antsm only, which ends the plotter and
+  // its forked workers together (kill of the group) and waits for them.
+  posix_spawnattr_t attr{};
+  ::posix_spawnattr_init(&attr);
+  ::posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  ::posix_spawnattr_setpgroup(&attr, 0);
   std::vector<std::string> args{python_, script_path().string(), "--job-from-stdin"};
   std::vector<char*> argv;
   argv.reserve(args.size() + 1);
@@ -88,8 +98,9 @@ Plotter::Plotter() {
   }
   argv.push_back(nullptr);
   pid_t pid = 0;
-  const int spawned = ::posix_spawn(&pid, python_.c_str(), &actions, nullptr, argv.data(), environ);
+  const int spawned = ::posix_spawn(&pid, python_.c_str(), &actions, &attr, argv.data(), environ);
   ::posix_spawn_file_actions_destroy(&actions);
+  ::posix_spawnattr_destroy(&attr);
   ::close(fds[1]);
   if (spawned != 0) {
     ::close(fds[0]);
@@ -102,7 +113,7 @@ Plotter::Plotter() {
 
 Plotter::~Plotter() {
   if (pid_ > 0) {
-    ::kill(pid_, SIGTERM);  // no job sent (the run failed): nothing to draw
+    ::kill(-pid_, SIGTERM);  // no job sent (the run failed): nothing to draw
     finish();
   }
 }
@@ -112,12 +123,27 @@ int Plotter::finish() {
     ::close(channel_);
     channel_ = -1;
   }
+  // Polled rather than blocking, so that a signal (interrupt.hpp) ends the plotter at once;
+  // one that ignores SIGTERM for 2 s gets SIGKILL.
+  using Clock = std::chrono::steady_clock;
+  std::optional<Clock::time_point> terminated;
   int status = 0;
-  while (::waitpid(pid_, &status, 0) < 0) {
-    if (errno != EINTR) {
+  for (;;) {
+    const pid_t done = ::waitpid(pid_, &status, WNOHANG);
+    if (done == pid_) {
+      break;
+    }
+    if (done < 0 && errno != EINTR) {
       status = -1;
       break;
     }
+    if (!terminated && interrupt_requested()) {
+      ::kill(-pid_, SIGTERM);
+      terminated = Clock::now();
+    } else if (terminated && Clock::now() - *terminated > std::chrono::seconds(2)) {
+      ::kill(-pid_, SIGKILL);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   pid_ = -1;
   return status;
@@ -141,6 +167,7 @@ void Plotter::draw(const std::filesystem::path& csv, const std::filesystem::path
   const int status = finish();
   std::error_code ignored;
   std::filesystem::remove(job, ignored);
+  throw_if_interrupted();  // the plotter was ended for a signal: not a plotting failure
   if (!sent || status < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw std::runtime_error(
         "plotting into " + dir.string() + " with " + python_ + " failed (exit status " +

@@ -38,7 +38,9 @@ struct PlotFigure {
 
 // The plotting process of one run, started before the run so that Python and matplotlib load
 // on another core while the simulation computes; draw() hands it the job and waits for it.
-// A plotter that is never asked to draw exits without drawing when this object goes.
+// A plotter that is never asked to draw exits without drawing when this object goes. The
+// plotter runs in its own process group; on a signal (interrupt.hpp) it and its workers are
+// ended and waited for, and draw() throws Interrupted.
 class Plotter {
  public:
   // Throws std::runtime_error when the interpreter cannot be started.

@@ -7,6 +7,7 @@
 // SCENARIO is a path or the name of a bundled scenario (sil/common/data_dir.hpp). Exit codes:
 // sil/tool/exit_codes.hpp.
 #include "sil/canopen/eds.hpp"
+#include "sil/common/interrupt.hpp"
 #include "sil/tool/bus_load_report.hpp"
 #include "sil/tool/commands.hpp"
 #include "sil/tool/exit_codes.hpp"
@@ -112,7 +113,8 @@ int dispatch(int argc, char** argv, bool& json) {
   app.set_version_flag("--version", version_text());
   app.footer(
       "Exit codes: 0 done; 1 a run could not finish; 2 rejected command line or scenario "
-      "(nothing run); 3 an agent diverged; 4 some cases or sweep runs failed.");
+      "(nothing run); 3 an agent diverged; 4 some cases or sweep runs failed; 130, 143 stopped "
+      "by SIGINT, SIGTERM (finished runs kept, the others removed).");
   bool quiet = false;
   add_output_flags(app, quiet, json);
 
@@ -191,8 +193,17 @@ int fail(const std::string& message, int code, bool json) {
 
 int main(int argc, char** argv) {
   bool json = false;
+  // SIGINT, SIGTERM: the work stops cleanly (interrupt.hpp), the tool exits 128 + signal.
+  antsm::sil::install_interrupt_handlers();
   try {
-    return dispatch(argc, argv, json);
+    const int code = dispatch(argc, argv, json);
+    if (const int sig = antsm::sil::interrupt_signal(); sig != 0) {
+      return fail(antsm::sil::signal_name(sig) + " after the work was done: everything is written",
+                  128 + sig, json);
+    }
+    return code;
+  } catch (const antsm::sil::Interrupted& e) {
+    return fail(e.what(), e.exit_code(), json);
   } catch (const antsm::sil::Rejected& e) {
     return fail(e.what(), antsm::sil::kExitRejected, json);
   } catch (const std::exception& e) {

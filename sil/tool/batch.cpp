@@ -1,5 +1,6 @@
 #include "sil/tool/batch.hpp"
 
+#include "sil/common/interrupt.hpp"
 #include "sil/report/run_report.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/sim/simulation.hpp"
@@ -24,10 +25,14 @@ std::vector<BatchOutcome> run_batch(const std::string& scenario, const std::vect
     for (std::size_t k = next++; k < jobs.size(); k = next++) {
       BatchOutcome& out = outcomes[k];
       try {
+        throw_if_interrupted();
         const Scenario sc = load_scenario(scenario, jobs[k].sets);
         const RunResult r = run_scenario(sc, jobs[k].out, plots && sc.plots);
         out.metrics = summary_values(sc, r);
         out.ok = true;
+      } catch (const Interrupted& e) {
+        out.interrupted = true;
+        out.error = e.what();
       } catch (const std::exception& e) {
         out.error = e.what();
       }

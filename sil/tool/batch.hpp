@@ -17,11 +17,14 @@ struct BatchJob {
 
 struct BatchOutcome {
   bool ok = false;
+  bool interrupted = false;  // not run, or abandoned, for a signal (interrupt.hpp); no folder
   std::string error;
   std::map<std::string, double> metrics;  // summary_values() of the run
 };
 
-// Runs every job; a failing job records its error and does not stop the others.
+// Runs every job; a failing job records its error and does not stop the others. On a signal
+// (interrupt.hpp) the runs in flight are abandoned (their folders never appear), no other run
+// starts, and every run not finished is marked interrupted; the finished ones stay.
 std::vector<BatchOutcome> run_batch(const std::string& scenario, const std::vector<BatchJob>& jobs,
                                     int threads, bool plots, bool progress,
                                     const std::string& label);

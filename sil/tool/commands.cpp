@@ -2,6 +2,7 @@
 
 #include "sil/canopen/eds.hpp"
 #include "sil/common/data_dir.hpp"
+#include "sil/common/interrupt.hpp"
 #include "sil/report/atomic_file.hpp"
 #include "sil/report/can_capture.hpp"
 #include "sil/report/case_report.hpp"
@@ -9,6 +10,7 @@
 #include "sil/sim/simulation.hpp"
 #include "sil/tool/batch.hpp"
 #include "sil/tool/exit_codes.hpp"
+#include "sil/tool/preflight.hpp"
 #include "sil/tool/progress.hpp"
 #include "sil/tool/run_scenario.hpp"
 #include "sil/tool/scenario_list.hpp"
@@ -52,33 +54,59 @@ toml::table agent_json(const AgentResult& a) {
                               {"outliers", static_cast<int64_t>(a.error.outliers)}}}};
 }
 
-// Runs every [[case]] of a scenario (in parallel) and writes the combined report.
-int run_cases(const Scenario& sc, const RunRequest& rq, OutputMode mode) {
+// The [[case]] batch before any case runs: every case's overrides load, the output folder can
+// be written and no case folder is in the way.
+std::vector<BatchJob> case_jobs(const Scenario& sc, const RunRequest& rq,
+                                std::vector<CaseResult>& results) {
+  check_output_folder("--out", rq.out);
   std::vector<BatchJob> batch;
-  std::vector<CaseResult> results(sc.cases.size());
   for (std::size_t i = 0; i < sc.cases.size(); ++i) {
     std::ostringstream dir;
     dir << "case-" << std::setw(2) << std::setfill('0') << i + 1 << "-" << slug(sc.cases[i].name);
     results[i].dir = dir.str();
     std::vector<std::string> case_sets = rq.sets;
     case_sets.insert(case_sets.end(), sc.cases[i].sets.begin(), sc.cases[i].sets.end());
+    try {
+      (void)load_scenario(sc.file, case_sets);
+    } catch (const std::exception& e) {
+      throw Rejected("[[case]] \"" + sc.cases[i].name + "\": " + e.what());
+    }
+    check_run_folder("--out", rq.out / results[i].dir);
     batch.push_back({case_sets, rq.out / results[i].dir});
   }
+  return batch;
+}
+
+// Runs every [[case]] of a scenario (in parallel) and writes the combined report.
+int run_cases(const Scenario& sc, const RunRequest& rq, OutputMode mode) {
+  std::vector<CaseResult> results(sc.cases.size());
+  const std::vector<BatchJob> batch = case_jobs(sc, rq, results);
   const auto outcomes =
       run_batch(sc.file, batch, rq.jobs, rq.plots, mode == OutputMode::kText, "cases " + sc.name);
   int failures = 0;
   toml::array cases;
+  std::size_t interrupted = 0;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     results[i].ok = outcomes[i].ok;
-    results[i].error = outcomes[i].error;
+    results[i].interrupted = outcomes[i].interrupted;
+    results[i].error = outcomes[i].interrupted ? "interrupted" : outcomes[i].error;
+    interrupted += outcomes[i].interrupted ? 1U : 0U;
     results[i].metrics = outcomes[i].metrics;
-    failures += outcomes[i].ok ? 0 : 1;
+    failures += outcomes[i].ok || outcomes[i].interrupted ? 0 : 1;
     cases.push_back(toml::table{{"name", sc.cases[i].name},
                                 {"dir", (rq.out / results[i].dir).string()},
                                 {"ok", outcomes[i].ok},
                                 {"error", outcomes[i].error}});
   }
   write_case_report(sc, results, rq.out);
+  if (const int sig = interrupt_signal(); sig != 0) {
+    throw Interrupted(sig, "cases of " + sc.name + " interrupted by " + signal_name(sig) + ": " +
+                               std::to_string(outcomes.size() - interrupted) + " of " +
+                               std::to_string(outcomes.size()) + " cases finished (" +
+                               std::to_string(failures) + " failed), kept in " + rq.out.string() +
+                               " with the combined report " + (rq.out / "report.md").string() +
+                               "; " + std::to_string(interrupted) + " abandoned, no folder");
+  }
   const int code = failures > 0 ? kExitSomeFailed : kExitOk;
   if (mode == OutputMode::kJson) {
     print_json(toml::table{{"command", "run"},
@@ -224,6 +252,10 @@ int cmd_run(RunRequest rq, OutputMode mode) {
     return run_cases(file_sc, rq, mode);
   }
   const Scenario sc = single_run_scenario(file_sc, rq);
+  check_run_folder("--out", rq.out);
+  if (!rq.capture.empty()) {
+    check_output_file("--capture", rq.capture);
+  }
   std::vector<std::unique_ptr<CanCapture>> captures;
   BusTapFactory taps;
   if (!rq.capture.empty()) {
@@ -233,8 +265,9 @@ int cmd_run(RunRequest rq, OutputMode mode) {
       return [c](const hal::Frame& f) { c->write(f); };
     };
   }
+  const bool existed = fs::exists(rq.out);
   RunResult r;
-  {
+  try {
     Progress bar("run " + sc.name, mode == OutputMode::kText);
     r = run_scenario(
         sc, rq.out, rq.plots && sc.plots,
@@ -245,6 +278,12 @@ int cmd_run(RunRequest rq, OutputMode mode) {
           bar.update(f, d.str());
         },
         taps);
+  } catch (const Interrupted& e) {
+    throw Interrupted(
+        e.signal_number(),
+        "run " + sc.name + " interrupted by " + signal_name(e.signal_number()) +
+            ": abandoned, nothing written; " +
+            (existed ? rq.out.string() + " is as it was" : "no " + rq.out.string() + " created"));
   }
   for (auto& c : captures) {
     c->commit();
@@ -279,7 +318,18 @@ int cmd_sweep(SweepOptions& sw, OutputMode mode) {
     sw.out = fs::path("out") / (sc.name + "-sweep" + shard);
   }
   sw.progress = mode == OutputMode::kText;
-  const int failures = run_sweep(sw);
+  check_output_folder("--out", sw.out);
+  const SweepCounts n = run_sweep(sw);
+  if (const int sig = interrupt_signal(); sig != 0) {
+    throw Interrupted(sig, "sweep interrupted by " + signal_name(sig) + ": " +
+                               std::to_string(n.runs - n.interrupted) + " of " +
+                               std::to_string(n.runs) + " runs finished (" +
+                               std::to_string(n.failed) + " failed), kept in " +
+                               (sw.out / "runs").string() + "; " + std::to_string(n.interrupted) +
+                               " abandoned (status interrupted, no folder); the tables " +
+                               (sw.out / "table.csv").string() + " and table.md list them all");
+  }
+  const auto failures = static_cast<int64_t>(n.failed);
   const int code = failures > 0 ? kExitSomeFailed : kExitOk;
   if (mode == OutputMode::kJson) {
     print_json(toml::table{{"command", "sweep"},

@@ -17,6 +17,10 @@ inline constexpr int kExitDiverged = 3;
 // 4: some [[case]] or sweep runs failed; the others and the table are written.
 inline constexpr int kExitSomeFailed = 4;
 
+// 128 + the signal (130 SIGINT, 143 SIGTERM): stopped by a signal (sil/common/interrupt.hpp);
+// the runs that had finished are kept (and a sweep's or case batch's tables list them), the
+// runs in flight are removed, no temporary file is left.
+
 // Thrown for what kExitRejected means: a scenario, an override or an option refused before
 // anything runs.
 class Rejected : public std::runtime_error {

@@ -1,5 +1,6 @@
 #include "sil/tool/run_scenario.hpp"
 
+#include "sil/common/interrupt.hpp"
 #include "sil/report/run_report.hpp"
 
 #include <optional>
@@ -14,7 +15,14 @@ RunResult run_scenario(const Scenario& sc, const std::filesystem::path& out, boo
     plotter.emplace();
   }
   Simulation sim(sc, taps);
-  sim.run(progress);
+  // The engine calls progress about 20 times a second: there a signal ends the run (the
+  // exception unwinds the engine; nothing is written).
+  sim.run([&progress](double fraction) {
+    throw_if_interrupted();
+    if (progress) {
+      progress(fraction);
+    }
+  });
   write_run_outputs(sim, out, plots, plotter ? &*plotter : nullptr);
   return sim.result();
 }

@@ -1,5 +1,6 @@
 // Runs one scenario of any kind through the engine (sil/sim/simulation.hpp) and writes its
-// outputs.
+// outputs (run_report.hpp: the folder is complete or left as it was). Throws Interrupted
+// (interrupt.hpp) within about 50 ms of a signal, having written nothing.
 #pragma once
 
 #include "sil/scenario/scenario.hpp"

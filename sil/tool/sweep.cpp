@@ -1,11 +1,14 @@
 #include "sil/tool/sweep.hpp"
 
+#include "sil/common/interrupt.hpp"
 #include "sil/report/atomic_file.hpp"
+#include "sil/report/run_folder.hpp"
 #include "sil/report/run_report.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/scenario/toml_reader.hpp"
 #include "sil/sim/simulation.hpp"
 #include "sil/tool/batch.hpp"
+#include "sil/tool/exit_codes.hpp"
 #include "sil/tool/sweep_table.hpp"
 
 #include <algorithm>
@@ -26,6 +29,13 @@ struct RunPlan {
 };
 
 using RunOutcome = BatchOutcome;
+
+std::string status_of(const RunOutcome& out) {
+  if (out.ok) {
+    return "ok";
+  }
+  return out.interrupted ? std::string("interrupted") : "failed: " + out.error;
+}
 
 std::string number(double v) {
   std::ostringstream s;
@@ -166,25 +176,27 @@ SweepTable sweep_table(const SweepOptions& o, const std::vector<RunPlan>& plans,
     const RunOutcome& out = outcomes[k];
     std::vector<std::string> row{std::to_string(p.index)};
     row.insert(row.end(), p.values.begin(), p.values.end());
-    row.insert(row.end(), {std::to_string(p.repeat), std::to_string(p.seed),
-                           out.ok ? std::string("ok") : "failed: " + out.error});
+    row.insert(row.end(), {std::to_string(p.repeat), std::to_string(p.seed), status_of(out)});
     for (const auto& key : metric_keys) {
       const auto it = out.metrics.find(key);
       row.push_back(it != out.metrics.end() ? number(it->second) : "");
     }
     t.rows.push_back(std::move(row));
-    t.folders.push_back("runs/" + std::to_string(p.index));
+    t.folders.push_back(out.ok ? "runs/" + std::to_string(p.index) : "");  // none otherwise
   }
   return t;
 }
 
-// Writes table.csv, table.md and sweep.toml; returns the number of failed runs.
-int write_tables(const SweepOptions& o, const Scenario& base, const std::vector<RunPlan>& plans,
-                 const std::vector<RunOutcome>& outcomes) {
-  int failures = 0;
+// Writes table.csv, table.md and sweep.toml.
+SweepCounts write_tables(const SweepOptions& o, const Scenario& base,
+                         const std::vector<RunPlan>& plans,
+                         const std::vector<RunOutcome>& outcomes) {
+  SweepCounts n{plans.size(), 0, 0};
   for (std::size_t k = 0; k < plans.size(); ++k) {
-    if (!outcomes[k].ok) {
-      ++failures;
+    if (outcomes[k].interrupted) {
+      ++n.interrupted;
+    } else if (!outcomes[k].ok) {
+      ++n.failed;
       std::cerr << "antsm sweep: run " << plans[k].index << " failed: " << outcomes[k].error
                 << "\n";
     }
@@ -198,7 +210,12 @@ int write_tables(const SweepOptions& o, const Scenario& base, const std::vector<
     preamble << ", shard " << o.shard_index << " of " << o.shard_count << " (runs i with i mod "
              << o.shard_count << " = " << o.shard_index - 1 << " of " << manifest.runs << ")";
   }
-  preamble << "; " << plans.size() << " runs, " << failures << " failed.";
+  preamble << "; " << plans.size() << " runs, " << n.failed << " failed.";
+  if (n.interrupted > 0) {
+    preamble << "\n\n**Incomplete:** the sweep was interrupted (" << signal_name(interrupt_signal())
+             << "); " << n.interrupted << " of " << plans.size()
+             << " runs did not finish (status `interrupted`, no folder).";
+  }
   const SweepTable table = sweep_table(o, plans, outcomes);
   const std::string csv = sweep_csv(table);
   const std::string md = sweep_markdown(table, preamble.str());
@@ -206,14 +223,44 @@ int write_tables(const SweepOptions& o, const Scenario& base, const std::vector<
   write_file_atomically(o.out / "table.csv", csv);
   write_file_atomically(o.out / "table.md", md);
   write_file_atomically(o.out / "sweep.toml", manifest_toml(manifest));
-  return failures;
+  return n;
+}
+
+// The overrides of a run with axis a at value v and every other axis at its first value.
+std::vector<std::string> probe_sets(const SweepOptions& o, std::size_t a, const std::string& v) {
+  std::vector<std::string> sets = o.sets;
+  for (std::size_t b = 0; b < o.axes.size(); ++b) {
+    sets.push_back(o.axes[b].key + "=" + (b == a ? v : o.axes[b].values.front()));
+  }
+  return sets;
 }
 
 }  // namespace
 
-int run_sweep(const SweepOptions& o) {
+void check_sweep(const SweepOptions& o) {
+  for (std::size_t a = 0; a < o.axes.size(); ++a) {
+    for (const std::string& v : o.axes[a].values) {
+      try {
+        (void)load_scenario(o.scenario, probe_sets(o, a, v));
+      } catch (const std::exception& e) {
+        throw Rejected("--vary " + o.axes[a].key + "=" + v + ": " + e.what());
+      }
+    }
+  }
+  const std::size_t total = sweep_run_count(o.axes, o.repeat);
+  for (auto i = static_cast<std::size_t>(o.shard_index - 1); i < total;
+       i += static_cast<std::size_t>(o.shard_count)) {
+    const std::filesystem::path dir = o.out / "runs" / std::to_string(i);
+    if (const std::string why = run_folder_refusal(dir); !why.empty()) {
+      throw Rejected("--out " + o.out.string() + ": the run folder " + dir.string() + " " + why);
+    }
+  }
+}
+
+SweepCounts run_sweep(const SweepOptions& o) {
   // Validate once up front so a typo fails before any run starts.
   const Scenario base = load_scenario(o.scenario, o.sets);
+  check_sweep(o);
   const std::vector<RunPlan> plans = plan_runs(o, base.seed);
   return write_tables(o, base, plans, execute_all(o, plans));
 }

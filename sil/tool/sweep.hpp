@@ -7,7 +7,10 @@
 //   table.md    the same rows with a few headline columns (sweep_markdown below)
 //   sweep.toml  what was swept (scenario, sets, axes, repeat, seed, shard K of N, total runs),
 //               so a merge can check that its shards belong together and find missing runs
-//   runs/<run>/ each run's outputs
+//   runs/<run>/ each finished run's outputs (run_folder.hpp: complete or absent)
+// On a signal (interrupt.hpp) the finished runs stay, the runs in flight are abandoned, and the
+// tables are written with the unfinished runs' status "interrupted" and table.md saying that
+// the sweep is incomplete.
 #pragma once
 
 #include "sil/tool/sweep_table.hpp"
@@ -38,8 +41,18 @@ SweepAxis parse_vary(const std::string& text);
 // Parses "K/N" with 1 <= K <= N.
 void parse_shard(const std::string& text, int& index, int& count);
 
-// Runs the sweep; returns the number of failed runs (each failure is also in the table).
-int run_sweep(const SweepOptions& options);
+// Before any run: every --vary value of every axis loads (with the first value of the other
+// axes) and no run folder is in the way (run_folder.hpp); throws Rejected naming the
+// --vary key=value and the loader's message, or the folder.
+void check_sweep(const SweepOptions& options);
+
+struct SweepCounts {
+  std::size_t runs = 0;         // in this shard
+  std::size_t failed = 0;       // each failure is also in the table
+  std::size_t interrupted = 0;  // not finished for a signal
+};
+// Checks (check_sweep), runs the sweep and writes the tables.
+SweepCounts run_sweep(const SweepOptions& options);
 
 // Run numbering: the grid points in row-major order of the axes (the last --vary changes
 // fastest), the repeats of one point consecutive; run i has seed base_seed + its repeat.
