@@ -22,6 +22,7 @@ add_executable(antsm_component_tests
   test_plotter.cpp
   test_sweep_merge.cpp
   test_column_schema.cpp
+  test_run_folder.cpp
 )
 target_precompile_headers(antsm_component_tests PRIVATE <gtest/gtest.h> <Eigen/Core>
                           <Eigen/Geometry>)
@@ -39,6 +40,13 @@ gtest_discover_tests(antsm_sil_no_step_allocation_test PROPERTIES LABELS "compon
 add_test(NAME can_capture_decodes_in_tshark
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_capture.sh" $<TARGET_FILE:antsm>)
 set_tests_properties(can_capture_decodes_in_tshark PROPERTIES LABELS "component")
+
+# `antsm sweep` and `antsm run` stopped by SIGINT / SIGTERM (exit 130 / 143, finished runs
+# kept, no temporary file or plotter process left) and bad --out / --vary refused before any
+# run (exit 2).
+add_test(NAME antsm_interrupt_and_checks
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt.sh" $<TARGET_FILE:antsm>)
+set_tests_properties(antsm_interrupt_and_checks PROPERTIES LABELS "component" TIMEOUT 300)
 
 # The project's Wireshark dissector (scripts/antsm_pdo.lua) in tshark: the decoded PDO values
 # are the run's own CSV; the candump .log capture holds the pcap's frames.
