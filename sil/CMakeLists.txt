@@ -20,6 +20,7 @@ add_library(antsm_sil STATIC
   "${antsm_revision_cpp}"
   canopen/eds.cpp
   common/data_dir.cpp
+  common/interrupt.cpp
   net/delay_model.cpp
   net/gilbert_elliott.cpp
   net/graph.cpp
@@ -34,6 +35,7 @@ add_library(antsm_sil STATIC
   report/phase_lag.cpp
   report/plotter.cpp
   report/report_format.cpp
+  report/run_folder.cpp
   report/run_report.cpp
   scenario/arm_loader.cpp
   scenario/case_loader.cpp
@@ -64,6 +66,7 @@ add_library(antsm_sil STATIC
   tool/commands.cpp
   tool/scenario_list.cpp
   tool/run_scenario.cpp
+  tool/preflight.cpp
   tool/progress.cpp
   tool/sweep.cpp
   tool/sweep_merge.cpp
