@@ -95,19 +95,43 @@ sweep_latency=$latency_ms
 "$antsm" run omni-network-pd --set scenario.duration_s=1 --set output.metrics_from_s=0.5 \
   --no-plots --out run >log 2>&1 || fail "the first run failed"
 before=$(cd run && find . -type f -exec md5sum {} + | sort)
-for delay in 0.3 1.2; do
-  "$antsm" run omni-network-pd "${short[@]}" --set network.delay.mean_s=0.2 --out run >log 2>&1 &
+# The moment is found by what the run has written, not by a delay, so a fast or a slow machine
+# (the sanitizer build) catches the same phase: while it simulates (no staging folder with a
+# summary yet; a 600 s run takes seconds even here) and while it plots (the staged summary is
+# there, the plots are not done).
+for phase in simulating plotting; do
+  if [[ $phase == simulating ]]; then
+    length=(--set scenario.duration_s=600 --set output.metrics_from_s=2)
+  else
+    length=("${short[@]}")
+  fi
+  "$antsm" run omni-network-pd "${length[@]}" --set network.delay.mean_s=0.2 --out run >log 2>&1 &
   pid=$!
-  sleep "$delay"
-  kill -0 "$pid" 2>/dev/null || fail "the run ended within $delay s; expected it to take longer"
+  for _ in $(seq 1200); do
+    if [[ $phase == simulating ]]; then
+      sleep 0.3 && break
+    fi
+    compgen -G 'run.tmp.*/summary.json' >/dev/null && break
+    sleep 0.02
+  done
+  staged=no
+  compgen -G 'run.tmp.*/summary.json' >/dev/null && staged=yes
+  kill -0 "$pid" 2>/dev/null || fail "the run ended before SIGTERM while $phase: $(cat log)"
+  if [[ $phase == simulating && $staged == yes ]]; then
+    fail "the run had written its outputs within 0.3 s; expected it to be simulating"
+  fi
+  if [[ $phase == plotting && $staged == no ]]; then
+    fail "the run never staged its summary before it ended"
+  fi
+  delay=$phase
   signal_and_wait "$pid" TERM
-  ((rc == 143)) || fail "run on SIGTERM after $delay s: exit status $rc, expected 143"
+  ((rc == 143)) || fail "run on SIGTERM while $delay: exit status $rc, expected 143"
   grep -q "run is as it was" log || fail "the run did not say that its folder is as it was"
   after=$(cd run && find . -type f -exec md5sum {} + | sort)
-  [[ "$after" == "$before" ]] || fail "SIGTERM after $delay s changed the earlier run's folder"
-  no_temporaries "run on SIGTERM after $delay s"
-  no_processes "run on SIGTERM after $delay s"
-  echo "check_interrupt: SIGTERM after $delay s: exit 143 in $latency_ms ms"
+  [[ "$after" == "$before" ]] || fail "SIGTERM while $delay changed the earlier run's folder"
+  no_temporaries "run on SIGTERM while $delay"
+  no_processes "run on SIGTERM while $delay"
+  echo "check_interrupt: SIGTERM while $delay: exit 143 in $latency_ms ms"
 done
 
 # 3. Refused before any run: exit 2 at once, naming the option.
