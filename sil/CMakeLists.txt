@@ -40,6 +40,7 @@ add_library(antsm_sil STATIC
   scenario/controller_loader.cpp
   scenario/drive_loader.cpp
   scenario/expression.cpp
+  scenario/expression_derivative.cpp
   scenario/scenario_checks.cpp
   scenario/scenario_loader.cpp
   scenario/smms_loader.cpp

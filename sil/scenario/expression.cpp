@@ -1,15 +1,31 @@
 #include "sil/scenario/expression.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <numbers>
 
 namespace antsm::sil {
 
+namespace {
+
+// The expression as an error shows it: whole up to 80 characters, else its start.
+std::string shown(const std::string& text) {
+  if (text.size() <= 80) {
+    return "\"" + text + "\"";
+  }
+  return "\"" + text.substr(0, 60) + "...\" (" + std::to_string(text.size()) + " characters)";
+}
+
+std::string where(std::size_t position) {
+  return position == std::string::npos ? "" : ", at character " + std::to_string(position + 1);
+}
+
+}  // namespace
+
 ExpressionError::ExpressionError(const std::string& text, std::size_t position,
                                  const std::string& what)
-    : std::runtime_error("expression \"" + text + "\", at character " +
-                         std::to_string(position + 1) + ": " + what),
+    : std::runtime_error("expression " + shown(text) + where(position) + ": " + what),
       position_(position) {}
 
 class Expression::Parser {
@@ -28,6 +44,28 @@ class Expression::Parser {
 
  private:
   [[noreturn]] void fail(const std::string& what) const { throw ExpressionError(s_, pos_, what); }
+
+  // One level of nesting (a parenthesis, a function's argument, a sign, an exponent) while it
+  // lives; the parser's recursion is never deeper than kMaxExpressionNesting of them.
+  class Nested {
+   public:
+    explicit Nested(Parser& p) : p_(p) {
+      if (p_.nesting_ == kMaxExpressionNesting) {
+        p_.fail("nested more than " + std::to_string(kMaxExpressionNesting) +
+                " levels deep; expected at most " + std::to_string(kMaxExpressionNesting) +
+                " levels of parentheses, function calls, signs and powers");
+      }
+      ++p_.nesting_;
+    }
+    ~Nested() { --p_.nesting_; }
+    Nested(const Nested&) = delete;
+    Nested& operator=(const Nested&) = delete;
+    Nested(Nested&&) = delete;
+    Nested& operator=(Nested&&) = delete;
+
+   private:
+    Parser& p_;
+  };
 
   void skip_space() {
     while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_])) != 0) {
@@ -69,9 +107,11 @@ class Expression::Parser {
   }
   int unary() {
     if (accept('-')) {
+      const Nested level(*this);
       return e_.add(Op::kNeg, 0.0, unary());
     }
     if (accept('+')) {
+      const Nested level(*this);
       return unary();
     }
     return power();
@@ -79,6 +119,7 @@ class Expression::Parser {
   int power() {
     const int base = atom();
     if (accept('^')) {
+      const Nested level(*this);
       return e_.add(Op::kPow, 0.0, base, unary());
     }
     return base;
@@ -89,6 +130,7 @@ class Expression::Parser {
       fail("expected a number, a name or '('");
     }
     if (accept('(')) {
+      const Nested level(*this);
       const int inner = expr();
       if (!accept(')')) {
         fail("expected ')'");
@@ -124,6 +166,7 @@ class Expression::Parser {
     const std::string id = s_.substr(start, pos_ - start);
     if (accept('(')) {
       const Op op = function(id, start);
+      const Nested level(*this);
       const int arg = expr();
       if (!accept(')')) {
         fail("expected ')' after the argument of " + id);
@@ -164,10 +207,17 @@ class Expression::Parser {
   const std::string& s_;
   const std::map<std::string, double>& constants_;
   std::size_t pos_ = 0;
+  int nesting_ = 0;
 };
 
 Expression Expression::parse(const std::string& text,
                              const std::map<std::string, double>& constants) {
+  if (text.size() > kMaxExpressionChars) {
+    throw ExpressionError(text, std::string::npos,
+                          "is " + std::to_string(text.size()) +
+                              " characters long; expected at most " +
+                              std::to_string(kMaxExpressionChars));
+  }
   Expression e;
   e.text_ = text;
   Parser p(e, text, constants);
@@ -183,8 +233,33 @@ Expression Expression::constant(double value) {
 }
 
 int Expression::add(Op op, double value, int a, int b) {
-  nodes_.push_back(Node{op, value, a, b});
+  const auto depth_of = [this](int i) {
+    return i >= 0 ? nodes_[static_cast<std::size_t>(i)].depth : 0;
+  };
+  const int depth = 1 + std::max(depth_of(a), depth_of(b));
+  if (nodes_.size() >= max_terms_ || depth > kMaxExpressionDepth) {
+    too_large(depth > kMaxExpressionDepth);
+  }
+  nodes_.push_back(Node{op, depth, value, a, b});
   return static_cast<int>(nodes_.size()) - 1;
+}
+
+void Expression::too_large(bool too_deep) const {
+  const bool derivative = max_terms_ == kMaxDerivativeTerms;
+  const std::string what = derivative ? "its symbolic time derivative" : "it";
+  if (too_deep) {
+    throw ExpressionError(text_, std::string::npos,
+                          what + " is more than " + std::to_string(kMaxExpressionDepth) +
+                              " levels deep; expected at most " +
+                              std::to_string(kMaxExpressionDepth));
+  }
+  throw ExpressionError(
+      text_, std::string::npos,
+      what + " has more than " + std::to_string(max_terms_) + " terms; expected at most " +
+          std::to_string(max_terms_) +
+          (derivative ? " (nested products and chain rules multiply the terms of a derivative: "
+                        "expected a simpler expression)"
+                      : " (numbers, names, operators and functions)"));
 }
 
 bool Expression::depends_on_time(int node) const {
@@ -197,116 +272,6 @@ bool Expression::depends_on_time(int node) const {
 
 bool Expression::is_constant() const {
   return !depends_on_time(root_);
-}
-
-// Adds op(a, b) folding constants and the identities 0 + x, x * 1, x * 0, ... so that
-// derivatives of derivatives stay small.
-int Expression::add_simplified(Op op, int a, int b) {
-  const auto is_const = [this](int i, double v) {
-    const Node& n = nodes_[static_cast<std::size_t>(i)];
-    return n.op == Op::kConst && n.value == v;
-  };
-  const auto constant_node = [this](int i) {
-    return i >= 0 && nodes_[static_cast<std::size_t>(i)].op == Op::kConst;
-  };
-  if (constant_node(a) && (b < 0 || constant_node(b))) {
-    const int folded = add(op, 0.0, a, b);
-    const double v = eval(folded, 0.0);
-    nodes_.pop_back();
-    return add(Op::kConst, v);
-  }
-  const bool a0 = is_const(a, 0.0);
-  const bool b0 = b >= 0 && is_const(b, 0.0);
-  const bool a1 = is_const(a, 1.0);
-  const bool b1 = b >= 0 && is_const(b, 1.0);
-  if ((op == Op::kAdd && a0) || (op == Op::kMul && a1)) {
-    return b;
-  }
-  if (((op == Op::kAdd || op == Op::kSub) && b0) || ((op == Op::kMul || op == Op::kDiv) && b1)) {
-    return a;
-  }
-  if ((op == Op::kMul && (a0 || b0)) || (op == Op::kDiv && a0)) {
-    return add(Op::kConst, 0.0);
-  }
-  if (op == Op::kSub && a0) {
-    return add(Op::kNeg, 0.0, b);
-  }
-  return add(op, 0.0, a, b);
-}
-
-int Expression::copy_from(const Expression& src, int node) {
-  const Node& n = src.nodes_[static_cast<std::size_t>(node)];
-  const int a = n.a >= 0 ? copy_from(src, n.a) : -1;
-  const int b = n.b >= 0 ? copy_from(src, n.b) : -1;
-  return add(n.op, n.value, a, b);
-}
-
-int Expression::differentiate(const Expression& src, int node) {
-  const Node n = src.nodes_[static_cast<std::size_t>(node)];
-  const auto c = [this](double v) { return add(Op::kConst, v); };
-  const auto copy = [&](int i) { return copy_from(src, i); };
-  const auto d = [&](int i) { return differentiate(src, i); };
-  const auto mul = [this](int x, int y) { return add_simplified(Op::kMul, x, y); };
-  const auto div = [this](int x, int y) { return add_simplified(Op::kDiv, x, y); };
-  switch (n.op) {
-    case Op::kConst:
-      return c(0.0);
-    case Op::kTime:
-      return c(1.0);
-    case Op::kAdd:
-      return add_simplified(Op::kAdd, d(n.a), d(n.b));
-    case Op::kSub:
-      return add_simplified(Op::kSub, d(n.a), d(n.b));
-    case Op::kNeg:
-      return add_simplified(Op::kSub, c(0.0), d(n.a));
-    case Op::kMul:
-      return add_simplified(Op::kAdd, mul(d(n.a), copy(n.b)), mul(copy(n.a), d(n.b)));
-    case Op::kDiv:
-      return div(add_simplified(Op::kSub, mul(d(n.a), copy(n.b)), mul(copy(n.a), d(n.b))),
-                 add_simplified(Op::kMul, copy(n.b), copy(n.b)));
-    case Op::kPow: {
-      if (!src.depends_on_time(n.b)) {  // (a^k)' = k a^(k-1) a'
-        const int k = copy(n.b);
-        const int km1 = add_simplified(Op::kSub, copy(n.b), c(1.0));
-        return mul(mul(k, add_simplified(Op::kPow, copy(n.a), km1)), d(n.a));
-      }
-      // (a^b)' = a^b (b' log a + b a' / a)
-      const int inner = add_simplified(Op::kAdd, mul(d(n.b), add(Op::kLog, 0.0, copy(n.a))),
-                                       div(mul(copy(n.b), d(n.a)), copy(n.a)));
-      return mul(copy(node), inner);
-    }
-    case Op::kSin:
-      return mul(add(Op::kCos, 0.0, copy(n.a)), d(n.a));
-    case Op::kCos:
-      return mul(add_simplified(Op::kSub, c(0.0), add(Op::kSin, 0.0, copy(n.a))), d(n.a));
-    case Op::kTan: {
-      const int cs = add(Op::kCos, 0.0, copy(n.a));
-      return div(d(n.a), mul(cs, add(Op::kCos, 0.0, copy(n.a))));
-    }
-    case Op::kExp:
-      return mul(copy(node), d(n.a));
-    case Op::kLog:
-      return div(d(n.a), copy(n.a));
-    case Op::kSqrt:
-      return div(d(n.a), mul(c(2.0), copy(node)));
-    case Op::kTanh: {
-      const int th = copy(node);
-      const int th2 = mul(th, copy(node));
-      return mul(add_simplified(Op::kSub, c(1.0), th2), d(n.a));
-    }
-    case Op::kAbs:
-      return mul(add(Op::kSign, 0.0, copy(n.a)), d(n.a));
-    case Op::kSign:
-      return c(0.0);
-  }
-  return c(0.0);
-}
-
-Expression Expression::derivative() const {
-  Expression out;
-  out.text_ = "d/dt(" + text_ + ")";
-  out.root_ = out.differentiate(*this, root_);
-  return out;
 }
 
 double Expression::eval(int node, double t) const {

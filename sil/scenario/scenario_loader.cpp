@@ -96,10 +96,11 @@ LeaderSpec read_leader(TableReader r, const std::map<std::string, double>& const
   if (kind == "joint") {
     l.kind = LeaderKind::kJoint;
     l.arm = detail::arm_kind(r.choice("arm", {"omni", "two_link"}));
-    l.joint = r.expressions("q", static_cast<std::size_t>(dof_of(l.arm)), constants);
+    // The leader's velocity and acceleration: two derivatives (sil/sim/leader.hpp).
+    l.joint = r.expressions("q", static_cast<std::size_t>(dof_of(l.arm)), constants, 2);
   } else if (kind == "task") {
     l.kind = LeaderKind::kTask;
-    l.position = r.expressions("position", 3, constants);
+    l.position = r.expressions("position", 3, constants, 2);
   } else {
     l.kind = LeaderKind::kCsv;
     l.source = resolve(r.file(), r.string("file"));

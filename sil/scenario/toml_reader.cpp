@@ -292,7 +292,8 @@ std::vector<std::vector<double>> TableReader::matrix(std::string_view key, Range
 }
 
 std::vector<Expression> TableReader::expressions(std::string_view key, std::size_t size,
-                                                 const std::map<std::string, double>& constants) {
+                                                 const std::map<std::string, double>& constants,
+                                                 int derivatives) {
   const toml::node& n = require(key);
   const auto* a = n.as_array();
   if (a == nullptr) {
@@ -311,6 +312,10 @@ std::vector<Expression> TableReader::expressions(std::string_view key, std::size
     if (const auto* s = item.as_string()) {
       try {
         out.push_back(Expression::parse(s->get(), constants));
+        Expression d = out.back();
+        for (int order = 0; order < derivatives; ++order) {
+          d = d.derivative();
+        }
       } catch (const ExpressionError& e) {
         throw ScenarioError(location(&item) + k + ": " + e.what());
       }

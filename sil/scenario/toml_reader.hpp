@@ -61,9 +61,12 @@ class TableReader {
   std::vector<std::vector<double>> matrix(std::string_view key, Range r);
   // The elements of an array of scalars, unconverted.
   std::vector<const toml::node*> raw_array(std::string_view key);
-  // A list of expressions of t (strings or numbers); size 0 accepts any length.
+  // A list of expressions of t (strings or numbers); size 0 accepts any length. derivatives:
+  // how many time derivatives the run takes of each, built here once so that one beyond the
+  // limits (expression.hpp) is an error naming the key.
   std::vector<Expression> expressions(std::string_view key, std::size_t size,
-                                      const std::map<std::string, double>& constants);
+                                      const std::map<std::string, double>& constants,
+                                      int derivatives = 0);
   // The numeric constants of a table (name = number or constant expression).
   std::map<std::string, double> constants();
 

@@ -22,6 +22,7 @@ add_executable(antsm_component_tests
   test_plotter.cpp
   test_sweep_merge.cpp
   test_column_schema.cpp
+  test_expression_limits.cpp
 )
 target_precompile_headers(antsm_component_tests PRIVATE <gtest/gtest.h> <Eigen/Core>
                           <Eigen/Geometry>)
