@@ -20,6 +20,7 @@ add_library(antsm_sil STATIC
   "${antsm_revision_cpp}"
   canopen/eds.cpp
   common/data_dir.cpp
+  common/data_file.cpp
   net/delay_model.cpp
   net/gilbert_elliott.cpp
   net/graph.cpp

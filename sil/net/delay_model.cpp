@@ -1,10 +1,12 @@
 #include "sil/net/delay_model.hpp"
 
+#include "sil/common/data_file.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <sstream>
+#include <string_view>
 
 namespace antsm::sil {
 
@@ -85,25 +87,21 @@ void DelaySpec::validate(const std::string& where) const {
 }
 
 std::vector<DelayTraceSample> read_delay_trace(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw std::runtime_error("cannot open delay trace " + path);
-  }
-  std::string line;
-  std::getline(in, line);  // header
+  const std::string text = read_data_file(path, kMaxDataFileBytes);
+  DataLines lines(text, path);
+  std::string_view line;
+  lines.next(line);  // header
   std::vector<DelayTraceSample> out;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
+  while (lines.next(line)) {
     if (line.empty()) {
       continue;
     }
-    std::istringstream row(line);
+    std::istringstream row{std::string(line)};
     DelayTraceSample s{};
     char comma = 0;
     if (!(row >> s.t_s >> comma >> s.delay_s) || comma != ',') {
-      throw std::runtime_error(path + ":" + std::to_string(line_no) +
-                               ": expected 't_s,delay_s', found '" + line + "'");
+      throw std::runtime_error(path + ":" + std::to_string(lines.number()) +
+                               ": expected 't_s,delay_s', found '" + std::string(line) + "'");
     }
     out.push_back(s);
   }

@@ -42,8 +42,10 @@ struct DelaySpec {
   void validate(const std::string& where) const;
 };
 
-// Reads a delay trace CSV with columns t_s,delay_s (header line required). Throws
-// std::runtime_error naming the file and line of a malformed entry.
+// Reads a delay trace CSV with columns t_s,delay_s (header line required), after the checks of
+// read_data_file (sil/common/data_file.hpp: a regular file of at most kMaxDataFileBytes, lines
+// of at most kMaxDataLineChars). Throws std::runtime_error naming the file and line of a
+// malformed entry, DataFileError for a file refused.
 std::vector<DelayTraceSample> read_delay_trace(const std::string& path);
 
 class DelayProcess {

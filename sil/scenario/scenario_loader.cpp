@@ -1,6 +1,7 @@
 #include "firmware/math/ntsm_power.hpp"
 #include "firmware/model/phantom_omni.hpp"
 #include "firmware/model/two_link_planar.hpp"
+#include "sil/common/data_file.hpp"
 #include "sil/net/graph.hpp"
 #include "sil/scenario/loader_parts.hpp"
 #include "sil/scenario/scenario.hpp"
@@ -11,13 +12,13 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <numbers>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace antsm::sil {
 
@@ -43,36 +44,30 @@ using detail::read_references;
 
 constexpr Range kProbability{0.0, 1.0};
 
-std::vector<TrajectorySample> read_trajectory_csv(const std::string& path, TableReader& r) {
-  std::ifstream in(path);
-  if (!in) {
-    r.fail("file", "= \"" + path + "\": cannot open the trajectory file");
-  }
-  std::string line;
-  std::getline(in, line);
-  if (!line.starts_with("t_s,x,y,z")) {
+std::vector<TrajectorySample> parse_trajectory_csv(const std::string& text, const std::string& path,
+                                                   TableReader& r) {
+  DataLines lines(text, path);
+  std::string_view line;
+  if (!lines.next(line) || !line.starts_with("t_s,x,y,z")) {
     r.fail("file", "= \"" + path + "\": the first line must be the header t_s,x,y,z");
   }
   std::vector<TrajectorySample> out;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
+  while (lines.next(line)) {
     if (line.empty()) {
       continue;
     }
-    std::istringstream row(line);
+    std::istringstream row{std::string(line)};
     TrajectorySample s{};
     char c1 = 0;
     char c2 = 0;
     char c3 = 0;
+    const std::string at = path + ":" + std::to_string(lines.number());
     if (!(row >> s.t_s >> c1 >> s.p(0) >> c2 >> s.p(1) >> c3 >> s.p(2)) || c1 != ',' || c2 != ',' ||
         c3 != ',') {
-      throw ScenarioError(path + ":" + std::to_string(line_no) + ": expected t_s,x,y,z, found '" +
-                          line + "'");
+      throw ScenarioError(at + ": expected t_s,x,y,z, found '" + std::string(line) + "'");
     }
     if (!out.empty() && !(s.t_s > out.back().t_s)) {
-      throw ScenarioError(path + ":" + std::to_string(line_no) +
-                          ": t_s = " + std::to_string(s.t_s) + " does not increase");
+      throw ScenarioError(at + ": t_s = " + std::to_string(s.t_s) + " does not increase");
     }
     out.push_back(s);
   }
@@ -80,6 +75,16 @@ std::vector<TrajectorySample> read_trajectory_csv(const std::string& path, Table
     throw ScenarioError(path + ": a recorded trajectory needs at least 4 samples");
   }
   return out;
+}
+
+// A recorded leader trajectory: the file's checks (a regular file, its size, its lines) name
+// the key leader.file.
+std::vector<TrajectorySample> read_trajectory_csv(const std::string& path, TableReader& r) {
+  try {
+    return parse_trajectory_csv(read_data_file(path, kMaxDataFileBytes), path, r);
+  } catch (const DataFileError& e) {
+    r.fail("file", "= \"" + path + "\": " + e.what());
+  }
 }
 
 std::string resolve(const std::string& scenario_file, const std::string& relative) {
@@ -122,7 +127,7 @@ DelaySpec read_delay(TableReader d, const std::string& file, const std::string& 
     try {
       delay.trace = read_delay_trace(path);
     } catch (const std::runtime_error& e) {
-      d.fail("file", std::string(": ") + e.what());
+      d.fail("file", "= \"" + path + "\": " + e.what());
     }
   } else {
     delay.mean_s = d.number("mean_s", Range{0.0, 10.0, "s"});
@@ -320,15 +325,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 
 Scenario load_scenario_text(const std::string& text, const std::vector<std::string>& overrides,
                             const std::string& name) {
-  toml::table doc;
-  try {
-    doc = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw ScenarioError(name + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
-                        ": " + std::string(e.description()));
-  }
-  return read_scenario(std::move(doc), name, overrides);
+  return read_scenario(parse_toml(text, name), name, overrides);
 }
 
 const ArmSpec& arm_named(const Scenario& sc, const std::string& name) {

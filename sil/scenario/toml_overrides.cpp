@@ -2,19 +2,37 @@
 // read (toml_reader.hpp): dotted.key=value, the value in TOML syntax.
 #include "sil/scenario/toml_reader.hpp"
 
+#include "sil/common/data_file.hpp"
+
 #include <cmath>
 #include <sstream>
+#include <string_view>
 
 namespace antsm::sil {
 
-toml::table load_toml(const std::string& path) {
+toml::table parse_toml(std::string_view text, const std::string& name) {
+  if (text.size() > kMaxScenarioFileBytes) {
+    throw ScenarioError(name + ": " + std::to_string(text.size()) +
+                        " B of TOML; expected at most " + byte_size_text(kMaxScenarioFileBytes) +
+                        " (" + std::to_string(kMaxScenarioFileBytes) + " B)");
+  }
   try {
-    return toml::parse_file(path);
+    return toml::parse(text, name);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
-    throw ScenarioError(path + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+    throw ScenarioError(name + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
                         ": " + std::string(e.description()));
   }
+}
+
+toml::table load_toml(const std::string& path) {
+  std::string text;
+  try {
+    text = read_data_file(path, kMaxScenarioFileBytes);
+  } catch (const DataFileError& e) {
+    throw ScenarioError(std::string(e.what()) + " (a scenario or sweep file)");
+  }
+  return parse_toml(text, path);
 }
 
 void apply_override(toml::table& root, const std::string& assignment) {
@@ -30,6 +48,16 @@ void apply_override(toml::table& root, const std::string& assignment) {
   };
   const std::string key = trim(assignment.substr(0, eq));
   const std::string text = trim(assignment.substr(eq + 1));
+  if (key.size() > kMaxOverrideKeyChars) {
+    throw ScenarioError("--set " + key.substr(0, 60) + "...: the key is " +
+                        std::to_string(key.size()) + " characters long; expected at most " +
+                        std::to_string(kMaxOverrideKeyChars));
+  }
+  if (text.size() > kMaxOverrideValueChars) {
+    throw ScenarioError("--set " + key + ": the value is " + std::to_string(text.size()) +
+                        " characters long; expected at most " +
+                        std::to_string(kMaxOverrideValueChars));
+  }
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + text);

@@ -94,8 +94,16 @@ class TableReader {
   std::set<std::string, std::less<>> used_;
 };
 
-// Loads and parses a TOML file; throws ScenarioError with the parser's line and column.
+// Loads and parses a TOML file (a regular file of at most kMaxScenarioFileBytes,
+// sil/common/data_file.hpp); throws ScenarioError with the parser's line and column.
 toml::table load_toml(const std::string& path);
+// Parses TOML text (at most kMaxScenarioFileBytes) that errors call name.
+toml::table parse_toml(std::string_view text, const std::string& name);
+
+// --set: a key of at most kMaxOverrideKeyChars characters, a value of at most
+// kMaxOverrideValueChars (room for three expressions of kMaxExpressionChars).
+inline constexpr std::size_t kMaxOverrideKeyChars = 256;
+inline constexpr std::size_t kMaxOverrideValueChars = 16384;
 
 // Applies "dotted.key=value" (numeric path segments index arrays, value parsed as a TOML
 // value or else taken as a string). Throws ScenarioError naming the key.

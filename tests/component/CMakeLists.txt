@@ -23,6 +23,7 @@ add_executable(antsm_component_tests
   test_sweep_merge.cpp
   test_column_schema.cpp
   test_expression_limits.cpp
+  test_data_file_limits.cpp
 )
 target_precompile_headers(antsm_component_tests PRIVATE <gtest/gtest.h> <Eigen/Core>
                           <Eigen/Geometry>)

@@ -61,7 +61,7 @@ find_package(tomlplusplus REQUIRED)
 # Globbed, so that a loader split into more files keeps building; the firmware part is the two
 # model sources with the joint limits the loader checks against.
 file(GLOB scenario_sources CONFIGURE_DEPENDS "${antsm_root}/sil/scenario/*.cpp"
-     "${antsm_root}/sil/net/*.cpp")
+     "${antsm_root}/sil/net/*.cpp" "${antsm_root}/sil/common/data_file.cpp")
 add_library(fuzz_scenario_loader STATIC ${scenario_sources}
   ${antsm_root}/firmware/model/phantom_omni.cpp
   ${antsm_root}/firmware/model/two_link_planar.cpp)
