@@ -49,6 +49,7 @@ add_library(antsm_sil STATIC
   scenario/toml_overrides.cpp
   scenario/toml_reader.cpp
   sim/leader.cpp
+  sim/run_size.cpp
   sim/simulation.cpp
   kinds/kind_table.cpp
   kinds/consensus/consensus_columns.cpp
@@ -64,6 +65,7 @@ add_library(antsm_sil STATIC
   kinds/teleop/teleop_sites.cpp
   tool/batch.cpp
   tool/commands.cpp
+  tool/grid_size.cpp
   tool/scenario_list.cpp
   tool/run_scenario.cpp
   tool/progress.cpp

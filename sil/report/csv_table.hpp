@@ -1,6 +1,7 @@
 // A time-series table recorded during a run and written once at the end as CSV (header row,
-// then one row per sample, full double precision). Rows are preallocated at set-up so the
-// step loop does not allocate.
+// then one row per sample, full double precision). The rows the run will record are reserved
+// at set-up (exactly: sil/sim/run_size.hpp bounds them) so the step loop does not allocate;
+// rows beyond expected_rows still append (the storage then grows).
 #pragma once
 
 #include <cstddef>

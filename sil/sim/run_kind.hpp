@@ -13,6 +13,7 @@
 #include "sil/sim/period_tick.hpp"
 #include "sil/sim/run_result.hpp"
 
+#include <cstddef>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -67,6 +68,9 @@ class RunKind {
   // One line of what the scenario runs, for `antsm check`.
   virtual std::string describe(const Scenario& sc) const = 0;
   virtual std::unique_ptr<Run> build(const Scenario& sc, const BusTapFactory& taps) const = 0;
+  // The values its Run's metrics window holds by the end of sc (reserved when it is built;
+  // sil/sim/run_size.hpp), known before it is built.
+  virtual std::size_t window_values(const Scenario& sc) const = 0;
   // The kind's summary keys ("teleop.error.mean" -> value), beside the common ones.
   virtual void add_values(const RunResult& r, std::map<std::string, double>& v) const = 0;
   virtual SummarySection summary_section(const RunResult& r) const = 0;
@@ -84,6 +88,7 @@ class KindOf final : public RunKind {
   const char* name() const override { return Spec::kKind; }
   std::string describe(const Scenario& sc) const override;
   std::unique_ptr<Run> build(const Scenario& sc, const BusTapFactory& taps) const override;
+  std::size_t window_values(const Scenario& sc) const override;
   void add_values(const RunResult& r, std::map<std::string, double>& v) const override;
   SummarySection summary_section(const RunResult& r) const override;
   std::string report(const Scenario& sc, const RunResult& r, bool with_plots) const override;

@@ -1,13 +1,30 @@
 #include "sil/sim/simulation.hpp"
 
 #include "sil/sim/period_loop.hpp"
+#include "sil/sim/run_size.hpp"
 
 namespace antsm::sil {
 
+namespace {
+
+// The kind's Run, refused (RunTooLarge) before its window is reserved and again, with its
+// columns, before the time series is.
+std::unique_ptr<Run> build_checked(const Scenario& sc, const RunKind& kind,
+                                   const BusTapFactory& taps) {
+  const std::size_t window = kind.window_values(sc);
+  check_run_size(sc, std::nullopt, window);
+  std::unique_ptr<Run> run = kind.build(sc, taps);
+  check_run_size(sc, run->columns().size(), window);
+  return run;
+}
+
+}  // namespace
+
 Simulation::Simulation(Scenario scenario, const BusTapFactory& taps)
-    : sc_(std::move(scenario)), kind_(&kind_of(sc_)), run_(kind_->build(sc_, taps)), table_({}, 0) {
-  const auto rows = static_cast<std::size_t>(sc_.duration_s / sc_.record_period_s) + 2;
-  table_ = CsvTable(run_->columns(), rows);
+    : sc_(std::move(scenario)),
+      kind_(&kind_of(sc_)),
+      run_(build_checked(sc_, *kind_, taps)),
+      table_(run_->columns(), recorded_rows(sc_)) {
   row_.assign(table_.column_count(), 0.0);
 }
 

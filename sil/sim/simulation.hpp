@@ -21,6 +21,8 @@ namespace antsm::sil {
 
 class Simulation {
  public:
+  // Builds the run; throws RunTooLarge (run_size.hpp) for a run that would record more than
+  // kMaxRecordedBytes, before anything of its length is allocated.
   explicit Simulation(Scenario scenario, const BusTapFactory& taps = {});
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;

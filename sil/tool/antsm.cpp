@@ -10,6 +10,7 @@
 #include "sil/tool/bus_load_report.hpp"
 #include "sil/tool/commands.hpp"
 #include "sil/tool/exit_codes.hpp"
+#include "sil/tool/grid_size.hpp"
 #include "sil/tool/sweep.hpp"
 #include "sil/tool/sweep_merge_cli.hpp"
 #include "sil/tool/version.hpp"
@@ -174,6 +175,7 @@ int dispatch(int argc, char** argv, bool& json) {
   } catch (const std::exception& e) {
     throw antsm::sil::Rejected(e.what());
   }
+  antsm::sil::check_sweep_size(sw.axes, sw.repeat);  // before the scenario is even read
   return antsm::sil::cmd_sweep(sw, mode);
 }
 

@@ -1,6 +1,8 @@
 #include "sil/tool/run_scenario.hpp"
 
 #include "sil/report/run_report.hpp"
+#include "sil/sim/run_size.hpp"
+#include "sil/tool/exit_codes.hpp"
 
 #include <optional>
 
@@ -13,10 +15,15 @@ RunResult run_scenario(const Scenario& sc, const std::filesystem::path& out, boo
   if (plots) {
     plotter.emplace();
   }
-  Simulation sim(sc, taps);
-  sim.run(progress);
-  write_run_outputs(sim, out, plots, plotter ? &*plotter : nullptr);
-  return sim.result();
+  std::optional<Simulation> sim;
+  try {
+    sim.emplace(sc, taps);
+  } catch (const RunTooLarge& e) {
+    throw Rejected(e.what());  // the scenario's values, refused before anything ran
+  }
+  sim->run(progress);
+  write_run_outputs(*sim, out, plots, plotter ? &*plotter : nullptr);
+  return sim->result();
 }
 
 }  // namespace antsm::sil

@@ -10,6 +10,8 @@
 
 namespace antsm::sil {
 
+// Throws Rejected (exit_codes.hpp) for a run too large to record (sil/sim/run_size.hpp),
+// before it starts.
 RunResult run_scenario(const Scenario& sc, const std::filesystem::path& out, bool plots,
                        const std::function<void(double)>& progress = {},
                        const BusTapFactory& taps = {});

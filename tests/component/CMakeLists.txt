@@ -24,6 +24,7 @@ add_executable(antsm_component_tests
   test_column_schema.cpp
   test_expression_limits.cpp
   test_data_file_limits.cpp
+  test_run_limits.cpp
 )
 target_precompile_headers(antsm_component_tests PRIVATE <gtest/gtest.h> <Eigen/Core>
                           <Eigen/Geometry>)

@@ -6,6 +6,7 @@
 #include "sil/kinds/consensus/consensus_run.hpp"
 #include "sil/report/plotter.hpp"
 #include "sil/report/report_format.hpp"
+#include "sil/sim/run_size.hpp"
 
 #include <algorithm>
 #include <sstream>
@@ -137,6 +138,12 @@ template <>
 std::unique_ptr<Run> KindOf<ConsensusSpec>::build(const Scenario& sc,
                                                   const BusTapFactory& taps) const {
   return std::make_unique<ConsensusRun>(sc, taps);
+}
+
+template <>
+std::size_t KindOf<ConsensusSpec>::window_values(const Scenario& sc) const {
+  // Per follower: the errors, orientation errors, x errors and energy indexes (consensus_run).
+  return 4 * sc.arms.size() * window_rows(sc);
 }
 
 template <>

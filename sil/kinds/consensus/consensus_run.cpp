@@ -5,6 +5,7 @@
 #include "firmware/model/two_link_planar.hpp"
 #include "sil/report/phase_lag.hpp"
 #include "sil/scenario/toml_reader.hpp"
+#include "sil/sim/run_size.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -88,8 +89,8 @@ ConsensusRun::ConsensusRun(const Scenario& sc, const BusTapFactory& taps)
   w.velocity_error_sq.assign(n, 0.0);
   w.selected_sum.assign(n, 0.0);
   w.samples.assign(n, 0);
-  const auto samples =
-      static_cast<std::size_t>((sc.metrics_to_s - sc.metrics_from_s) / sc.control_period_s) + 2;
+  // The window is sampled on the record grid (accumulate).
+  const std::size_t samples = window_rows(sc);
   for (auto* v : {&w.errors, &w.orientation_errors, &w.energy_indexes, &w.errors_x}) {
     for (auto& e : *v) {
       e.reserve(samples);

@@ -6,6 +6,7 @@
 #include "sil/kinds/smms/smms_run.hpp"
 #include "sil/report/plotter.hpp"
 #include "sil/report/report_format.hpp"
+#include "sil/sim/run_size.hpp"
 
 #include <array>
 #include <cstddef>
@@ -116,6 +117,12 @@ std::string KindOf<SmmsSpec>::describe(const Scenario& sc) const {
 template <>
 std::unique_ptr<Run> KindOf<SmmsSpec>::build(const Scenario& sc, const BusTapFactory& taps) const {
   return std::make_unique<SmmsRun>(sc, taps);
+}
+
+template <>
+std::size_t KindOf<SmmsSpec>::window_values(const Scenario& sc) const {
+  // Per control period: six series by component, six by norm (SmmsWindow, smms_metrics.cpp).
+  return 24 * window_periods(sc);
 }
 
 template <>

@@ -2,6 +2,7 @@
 // SmmsResult (smms_run.hpp lists the columns).
 #include "firmware/control/smms/pose_error.hpp"
 #include "sil/kinds/smms/smms_run.hpp"
+#include "sil/sim/run_size.hpp"
 
 #include <algorithm>
 #include <initializer_list>
@@ -20,8 +21,7 @@ double ratio(const Vec3& tau_abs_max, const Vec3& limit) {
 
 SmmsWindow::SmmsWindow(const Scenario& sc) {
   // The window's samples are reserved here: the control periods allocate nothing.
-  const auto n =
-      static_cast<std::size_t>((sc.metrics_to_s - sc.metrics_from_s) / sc.control_period_s) + 2;
+  const std::size_t n = window_periods(sc);
   for (Samples* s : {&master_p, &master_o, &object_p, &object_o, &follower_p, &follower_o}) {
     s->values.reserve(3 * n);
   }

@@ -5,6 +5,7 @@
 #include "sil/kinds/teleop/teleop_run.hpp"
 #include "sil/report/plotter.hpp"
 #include "sil/report/report_format.hpp"
+#include "sil/sim/run_size.hpp"
 
 #include <array>
 #include <cmath>
@@ -130,6 +131,13 @@ template <>
 std::unique_ptr<Run> KindOf<TeleopSpec>::build(const Scenario& sc,
                                                const BusTapFactory& taps) const {
   return std::make_unique<TeleopRun>(sc, taps);
+}
+
+template <>
+std::size_t KindOf<TeleopSpec>::window_values(const Scenario& sc) const {
+  // Per control period: the error and the master's error by component and norm, the force
+  // error (teleop_run.cpp).
+  return 9 * window_periods(sc);
 }
 
 template <>

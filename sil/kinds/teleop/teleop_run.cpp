@@ -1,6 +1,7 @@
 #include "sil/kinds/teleop/teleop_run.hpp"
 
 #include "sil/common/random.hpp"
+#include "sil/sim/run_size.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -49,8 +50,7 @@ TeleopRun::TeleopRun(const Scenario& sc, const BusTapFactory& taps)
       to_master_(sc.network.delay, sc.network.loss, stream_seed(sc.seed, 1001),
                  channel_capacity(sc)),
       human_(master_spec_.human_force) {
-  const auto samples =
-      static_cast<std::size_t>((sc.metrics_to_s - sc.metrics_from_s) / sc.control_period_s) + 2;
+  const std::size_t samples = window_periods(sc);  // every control period of the window
   Window& w = window_;
   w.error_components.reserve(3 * samples);
   w.master_components.reserve(3 * samples);
