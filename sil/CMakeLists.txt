@@ -32,6 +32,7 @@ add_library(antsm_sil STATIC
   report/mat_file.cpp
   report/matlab_names.cpp
   report/metrics.cpp
+  report/non_finite.cpp
   report/phase_lag.cpp
   report/plotter.cpp
   report/report_format.cpp

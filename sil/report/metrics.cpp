@@ -31,7 +31,11 @@ BoxStats box_stats(std::span<const double> values) {
     return b;
   }
   std::vector<double> s(values.begin(), values.end());
-  std::sort(s.begin(), s.end());
+  // NaN last: operator< alone is no strict weak order with NaN in the data, and std::sort may
+  // then read outside the range. Statistics over NaN are NaN; the run then fails
+  // (non_finite.hpp).
+  std::ranges::sort(s,
+                    [](double x, double y) { return !std::isnan(x) && (std::isnan(y) || x < y); });
   double sum = 0.0;
   for (const double v : s) {
     sum += v;

@@ -112,8 +112,8 @@ int dispatch(int argc, char** argv, bool& json) {
   app.require_subcommand(1);
   app.set_version_flag("--version", version_text());
   app.footer(
-      "Exit codes: 0 done; 1 a run could not finish; 2 rejected command line or scenario "
-      "(nothing run); 3 an agent diverged; 4 some cases or sweep runs failed.");
+      "Exit codes: 0 done; 1 a run could not finish or went non-finite; 2 rejected command "
+      "line or scenario (nothing run); 3 an agent diverged; 4 some cases or sweep runs failed.");
   bool quiet = false;
   add_output_flags(app, quiet, json);
 

@@ -8,9 +8,12 @@ namespace antsm::sil {
 // 0: done; every output written.
 inline constexpr int kExitOk = 0;
 // 1: a run started and could not finish: an output that could not be written, a data file that
-// could not be read, the nodes not coming up.
+// could not be read, the nodes not coming up; or it finished against the non-finite rule
+// (sil/report/non_finite.hpp: a recorded value, the leader or a metric NaN or infinite).
 inline constexpr int kExitFailed = 1;
-// 2: the command line or the scenario was rejected; nothing was run.
+// 2: the command line or the scenario was rejected, also for exceeding a limit (expressions,
+// data files, the run's or the sweep's size: sil/scenarios/README.md, "Limits"); nothing was
+// run.
 inline constexpr int kExitRejected = 2;
 // 3: the run finished and its outputs are written, but an agent diverged.
 inline constexpr int kExitDiverged = 3;

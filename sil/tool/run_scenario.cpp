@@ -1,5 +1,6 @@
 #include "sil/tool/run_scenario.hpp"
 
+#include "sil/report/non_finite.hpp"
 #include "sil/report/run_report.hpp"
 #include "sil/sim/run_size.hpp"
 #include "sil/tool/exit_codes.hpp"
@@ -22,7 +23,14 @@ RunResult run_scenario(const Scenario& sc, const std::filesystem::path& out, boo
     throw Rejected(e.what());  // the scenario's values, refused before anything ran
   }
   sim->run(progress);
+  const std::optional<std::string> non_finite =
+      non_finite_finding(sim->scenario(), sim->result(), sim->timeseries());
+  // Written either way: a run that went non-finite is diagnosed from its time series.
   write_run_outputs(*sim, out, plots, plotter ? &*plotter : nullptr);
+  if (non_finite) {
+    throw NonFiniteRun(sc.name + ": " + *non_finite + "; the run failed (its outputs are in " +
+                       out.string() + " for diagnosis)");
+  }
   return sim->result();
 }
 

@@ -11,7 +11,8 @@
 namespace antsm::sil {
 
 // Throws Rejected (exit_codes.hpp) for a run too large to record (sil/sim/run_size.hpp),
-// before it starts.
+// before it starts, and NonFiniteRun (sil/report/non_finite.hpp) for one whose recorded
+// values or metrics became non-finite, after writing its outputs.
 RunResult run_scenario(const Scenario& sc, const std::filesystem::path& out, bool plots,
                        const std::function<void(double)>& progress = {},
                        const BusTapFactory& taps = {});

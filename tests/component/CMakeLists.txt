@@ -25,6 +25,7 @@ add_executable(antsm_component_tests
   test_expression_limits.cpp
   test_data_file_limits.cpp
   test_run_limits.cpp
+  test_non_finite.cpp
 )
 target_precompile_headers(antsm_component_tests PRIVATE <gtest/gtest.h> <Eigen/Core>
                           <Eigen/Geometry>)

@@ -19,6 +19,10 @@ double orientation_error(const Quatd& xi, const Quatd& xi0) {
 
 namespace {
 
+bool finite(const control::AgentState& s) {
+  return s.pose.allFinite() && s.pose_rate.allFinite() && s.pose_accel.allFinite();
+}
+
 std::size_t channel_capacity(const Scenario& sc) {
   // Packets in flight at once: the longest delay over the packet period, with margin.
   const double n = sc.network.delay.max_delay_s() / sc.network.packet_period_s;
@@ -134,6 +138,9 @@ void ConsensusRun::control(const PeriodTick& tick, std::span<double> row) {
     a->control(tick.now);
   }
   leader_state_ = leader_.at(tick.t_s);
+  if (!leader_non_finite_s_ && !finite(leader_state_)) {
+    leader_non_finite_s_ = tick.t_s;
+  }
   if (tick.send) {
     // One packet per agent and period, the same bytes on each of its outgoing links.
     for (std::size_t a = 0; a < outboxes_.size(); ++a) {
@@ -217,7 +224,7 @@ void ConsensusRun::finish(const CsvTable& timeseries, RunResult& result) {
   for (std::size_t i = 0; i < agents_.size(); ++i) {
     finish_agent(i, timeseries, result);
   }
-  result.detail = ConsensusResult{graph_.report()};
+  result.detail = ConsensusResult{graph_.report(), leader_non_finite_s_};
 }
 
 void ConsensusRun::finish_agent(std::size_t i, const CsvTable& table, RunResult& result) const {

@@ -21,6 +21,7 @@
 #include "sil/sim/run_kind.hpp"
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace antsm::sil {
@@ -79,6 +80,7 @@ class ConsensusRun final : public Run {
   std::vector<protocol::AgentOutbox> outboxes_;  // [0] the leader, [i + 1] follower i
   std::vector<WireBytes> packets_;               // this period's, per outbox
   control::AgentState leader_state_{};
+  std::optional<double> leader_non_finite_s_;
   TimeNs now_ = 0;
   bool sliding_mode_ = false;  // record the NTSM internals
   bool adaptive_ = false;      // and the adaptive ones
