@@ -44,6 +44,14 @@ add_test(NAME can_capture_decodes_in_tshark
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_capture.sh" $<TARGET_FILE:antsm>)
 set_tests_properties(can_capture_decodes_in_tshark PROPERTIES LABELS "component")
 
+# The antsm binary on bad inputs: deep and long expressions, runaway derivatives, devices,
+# FIFOs, directories and oversized files as data or scenario files, runs and sweeps too large,
+# runs that go non-finite. Each ends with its exit code and a message naming the key, never
+# a crash.
+add_test(NAME antsm_refuses_bad_inputs
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_bad_inputs.sh" $<TARGET_FILE:antsm>)
+set_tests_properties(antsm_refuses_bad_inputs PROPERTIES LABELS "component" TIMEOUT 300)
+
 # The project's Wireshark dissector (scripts/antsm_pdo.lua) in tshark: the decoded PDO values
 # are the run's own CSV; the candump .log capture holds the pcap's frames.
 add_test(NAME wireshark_dissector_values
