@@ -33,8 +33,12 @@ run_one() {
   cp -R "tests/fuzz/corpus/$t/." "$work/corpus/"
   local dict=()
   [[ -f "tests/fuzz/$t.dict" ]] && dict=("-dict=tests/fuzz/$t.dict")
+  # fuzz_scenario: inputs up to its kMaxInput, so that an expression can outgrow the loader's
+  # limits (sil/scenario/expression.hpp); the others keep libFuzzer's guess from the corpus.
+  local len=()
+  [[ "$t" == fuzz_scenario ]] && len=(-max_len=20000)
   local rc=0
-  "$build/$t" "$work/corpus" "${dict[@]}" -max_total_time="$seconds" -timeout=5 \
+  "$build/$t" "$work/corpus" "${dict[@]}" "${len[@]}" -max_total_time="$seconds" -timeout=5 \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
     </dev/null >"$work/log" 2>&1 || rc=$?
   echo "$rc" >"$work/rc"

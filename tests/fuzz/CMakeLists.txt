@@ -58,13 +58,34 @@ set_source_files_properties(fuzz_joint_board.cpp PROPERTIES OBJECT_DEPENDS "${jo
 # "[{" (upstream issues 190 and 295, PR 301), which would stop every run inside the library
 # instead of fuzzing the loader; what the loader does with toml++'s answers is the target.
 find_package(tomlplusplus REQUIRED)
-# Globbed, so that a loader split into more files keeps building; the firmware part is the two
-# model sources with the joint limits the loader checks against.
+# fuzz_scenario also runs a short simulation of every scenario that loads, so it links the
+# SIL's engine as the antsm tool does: the firmware library (its objects without exceptions or
+# RTTI, Eigen forbidden to allocate everywhere, as firmware/CMakeLists.txt builds it), the
+# loopback CAN bus, and the SIL's scenario, network, engine, kind and report sources (the
+# report's summary values hold the metrics the non-finite rule checks; run.mat's writer
+# brings libmatio, Debian's libmatio-dev, as for the tool; the target writes no outputs).
+# Globbed, so that a file split in two keeps building. About 60 more instrumented objects than
+# the loader alone (the firmware, the engine, the kinds, the report): minutes of a cold build
+# on two cores, which the compiler cache then serves.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+file(GLOB_RECURSE firmware_sources CONFIGURE_DEPENDS "${antsm_root}/firmware/*.cpp")
+add_library(fuzz_firmware STATIC ${firmware_sources})
+target_compile_options(fuzz_firmware PRIVATE -fno-exceptions -fno-rtti)
+target_compile_definitions(fuzz_firmware PUBLIC EIGEN_NO_MALLOC EIGEN_MPL2_ONLY PRIVATE EIGEN_NO_IO)
+target_link_libraries(fuzz_firmware PUBLIC fuzz_flags)
+
 file(GLOB scenario_sources CONFIGURE_DEPENDS "${antsm_root}/sil/scenario/*.cpp"
-     "${antsm_root}/sil/net/*.cpp" "${antsm_root}/sil/common/data_file.cpp")
-add_library(fuzz_scenario_loader STATIC ${scenario_sources}
-  ${antsm_root}/firmware/model/phantom_omni.cpp
-  ${antsm_root}/firmware/model/two_link_planar.cpp)
-target_link_libraries(fuzz_scenario_loader PUBLIC fuzz_flags tomlplusplus::tomlplusplus)
+     "${antsm_root}/sil/net/*.cpp" "${antsm_root}/sil/common/*.cpp")
+add_library(fuzz_scenario_loader STATIC ${scenario_sources})
+target_link_libraries(fuzz_scenario_loader PUBLIC fuzz_firmware tomlplusplus::tomlplusplus)
+
+file(GLOB_RECURSE engine_sources CONFIGURE_DEPENDS "${antsm_root}/sil/sim/*.cpp"
+     "${antsm_root}/sil/kinds/*.cpp")
+file(GLOB report_sources CONFIGURE_DEPENDS "${antsm_root}/sil/report/*.cpp")
+add_library(fuzz_engine STATIC ${engine_sources} ${report_sources}
+  "${antsm_root}/hal/loopback/loopback_bus.cpp")
+target_link_libraries(fuzz_engine PUBLIC fuzz_scenario_loader PRIVATE PkgConfig::MATIO)
+
 add_executable(fuzz_scenario fuzz_scenario.cpp)
-target_link_libraries(fuzz_scenario PRIVATE fuzz_scenario_loader)
+target_link_libraries(fuzz_scenario PRIVATE fuzz_engine)
