@@ -41,7 +41,8 @@ std::string scenario_title(const fs::path& file) {
 std::vector<ScenarioEntry> bundled_scenarios() {
   std::vector<ScenarioEntry> entries;
   for (const auto& e : fs::directory_iterator(bundled_scenario_dir())) {
-    if (e.path().extension() == ".toml") {
+    // Regular files only: a FIFO or device named *.toml would block or never end.
+    if (e.path().extension() == ".toml" && e.is_regular_file()) {
       entries.push_back({e.path().stem().string(), scenario_title(e.path()), e.path()});
     }
   }

@@ -89,6 +89,18 @@ expect 1 'the leader'"'"'s L_x is NaN at t = 0.5 s (its state is sent to the fol
 [[ -f "$tmp/o6/timeseries.csv" ]] || { echo "FAIL: no outputs for diagnosis in $tmp/o6"; failures=$((failures + 1)); }
 expect 1 "leader.q[1] = \"1/(t-1)\" is inf there" -- run "$s" --set scenario.duration_s=2 --set output.metrics_from_s=0 --set 'leader.q.0=1/(t-1)' --no-plots --out "$tmp/o7"
 expect 1 'fh_x is NaN at t = 0.3' -- run ch6-bilateral --case "Fig. 6.2 Case I: without self-delay, T = 0.3 s" --set scenario.duration_s=0.5 --set output.metrics_from_s=0 --set 'arm.0.human_force.0=sqrt(0.3-t)' --no-plots --out "$tmp/o8"
+# A data folder with a FIFO among its scenarios: antsm list skips it instead of waiting.
+mkdir -p "$tmp/data/scenarios"
+touch "$tmp/data/plot_timeseries.py"
+printf '# A scenario\n' >"$tmp/data/scenarios/one.toml"
+mkfifo "$tmp/data/scenarios/fifo.toml"
+rc=0
+ANTSM_DATA_DIR="$tmp/data" timeout 10 "$antsm" list >"$tmp/out" 2>&1 || rc=$?
+if ((rc != 0)) || ! grep -q "^ *one" "$tmp/out" || grep -q fifo "$tmp/out"; then
+  echo "FAIL antsm list with a FIFO among the scenarios: exit $rc"; cat "$tmp/out"; failures=$((failures + 1))
+else
+  echo "ok   exit 0: antsm list skips a FIFO named fifo.toml"
+fi
 # And a sound run still passes.
 expect 0 "" -- run "$s" --set scenario.duration_s=0.2 --set output.metrics_from_s=0 --no-plots --out "$tmp/o9"
 
