@@ -20,6 +20,7 @@ add_library(antsm_sil STATIC
   "${antsm_revision_cpp}"
   canopen/eds.cpp
   common/data_dir.cpp
+  common/data_file.cpp
   common/interrupt.cpp
   net/delay_model.cpp
   net/gilbert_elliott.cpp
@@ -32,6 +33,7 @@ add_library(antsm_sil STATIC
   report/mat_file.cpp
   report/matlab_names.cpp
   report/metrics.cpp
+  report/non_finite.cpp
   report/phase_lag.cpp
   report/plotter.cpp
   report/report_format.cpp
@@ -42,6 +44,7 @@ add_library(antsm_sil STATIC
   scenario/controller_loader.cpp
   scenario/drive_loader.cpp
   scenario/expression.cpp
+  scenario/expression_derivative.cpp
   scenario/scenario_checks.cpp
   scenario/scenario_loader.cpp
   scenario/smms_loader.cpp
@@ -49,6 +52,7 @@ add_library(antsm_sil STATIC
   scenario/toml_overrides.cpp
   scenario/toml_reader.cpp
   sim/leader.cpp
+  sim/run_size.cpp
   sim/simulation.cpp
   kinds/kind_table.cpp
   kinds/consensus/consensus_columns.cpp
@@ -64,6 +68,7 @@ add_library(antsm_sil STATIC
   kinds/teleop/teleop_sites.cpp
   tool/batch.cpp
   tool/commands.cpp
+  tool/grid_size.cpp
   tool/scenario_list.cpp
   tool/run_scenario.cpp
   tool/preflight.cpp

@@ -11,6 +11,7 @@
 #include "sil/tool/bus_load_report.hpp"
 #include "sil/tool/commands.hpp"
 #include "sil/tool/exit_codes.hpp"
+#include "sil/tool/grid_size.hpp"
 #include "sil/tool/sweep.hpp"
 #include "sil/tool/sweep_merge_cli.hpp"
 #include "sil/tool/version.hpp"
@@ -112,9 +113,9 @@ int dispatch(int argc, char** argv, bool& json) {
   app.require_subcommand(1);
   app.set_version_flag("--version", version_text());
   app.footer(
-      "Exit codes: 0 done; 1 a run could not finish; 2 rejected command line or scenario "
-      "(nothing run); 3 an agent diverged; 4 some cases or sweep runs failed; 130, 143 stopped "
-      "by SIGINT, SIGTERM (finished runs kept, the others removed).");
+      "Exit codes: 0 done; 1 a run could not finish or went non-finite; 2 rejected command "
+      "line or scenario (nothing run); 3 an agent diverged; 4 some cases or sweep runs failed; "
+      "130, 143 stopped by SIGINT, SIGTERM (finished runs kept, the others removed).");
   bool quiet = false;
   add_output_flags(app, quiet, json);
 
@@ -176,6 +177,7 @@ int dispatch(int argc, char** argv, bool& json) {
   } catch (const std::exception& e) {
     throw antsm::sil::Rejected(e.what());
   }
+  antsm::sil::check_sweep_size(sw.axes, sw.repeat);  // before the scenario is even read
   return antsm::sil::cmd_sweep(sw, mode);
 }
 

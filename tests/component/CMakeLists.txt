@@ -23,6 +23,10 @@ add_executable(antsm_component_tests
   test_sweep_merge.cpp
   test_column_schema.cpp
   test_run_folder.cpp
+  test_expression_limits.cpp
+  test_data_file_limits.cpp
+  test_run_limits.cpp
+  test_non_finite.cpp
 )
 target_precompile_headers(antsm_component_tests PRIVATE <gtest/gtest.h> <Eigen/Core>
                           <Eigen/Geometry>)
@@ -52,6 +56,14 @@ set_tests_properties(can_capture_decodes_in_tshark PROPERTIES LABELS "component"
 add_test(NAME antsm_interrupt_and_checks
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt.sh" $<TARGET_FILE:antsm>)
 set_tests_properties(antsm_interrupt_and_checks PROPERTIES LABELS "component" TIMEOUT 300)
+
+# The antsm binary on bad inputs: deep and long expressions, runaway derivatives, devices,
+# FIFOs, directories and oversized files as data or scenario files, runs and sweeps too large,
+# runs that go non-finite. Each ends with its exit code and a message naming the key, never
+# a crash.
+add_test(NAME antsm_refuses_bad_inputs
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_bad_inputs.sh" $<TARGET_FILE:antsm>)
+set_tests_properties(antsm_refuses_bad_inputs PROPERTIES LABELS "component" TIMEOUT 300)
 
 # The project's Wireshark dissector (scripts/antsm_pdo.lua) in tshark: the decoded PDO values
 # are the run's own CSV; the candump .log capture holds the pcap's frames.

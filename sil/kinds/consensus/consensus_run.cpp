@@ -5,6 +5,7 @@
 #include "firmware/model/two_link_planar.hpp"
 #include "sil/report/phase_lag.hpp"
 #include "sil/scenario/toml_reader.hpp"
+#include "sil/sim/run_size.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +18,10 @@ double orientation_error(const Quatd& xi, const Quatd& xi0) {
 }
 
 namespace {
+
+bool finite(const control::AgentState& s) {
+  return s.pose.allFinite() && s.pose_rate.allFinite() && s.pose_accel.allFinite();
+}
 
 std::size_t channel_capacity(const Scenario& sc) {
   // Packets in flight at once: the longest delay over the packet period, with margin.
@@ -88,8 +93,8 @@ ConsensusRun::ConsensusRun(const Scenario& sc, const BusTapFactory& taps)
   w.velocity_error_sq.assign(n, 0.0);
   w.selected_sum.assign(n, 0.0);
   w.samples.assign(n, 0);
-  const auto samples =
-      static_cast<std::size_t>((sc.metrics_to_s - sc.metrics_from_s) / sc.control_period_s) + 2;
+  // The window is sampled on the record grid (accumulate).
+  const std::size_t samples = window_rows(sc);
   for (auto* v : {&w.errors, &w.orientation_errors, &w.energy_indexes, &w.errors_x}) {
     for (auto& e : *v) {
       e.reserve(samples);
@@ -133,6 +138,9 @@ void ConsensusRun::control(const PeriodTick& tick, std::span<double> row) {
     a->control(tick.now);
   }
   leader_state_ = leader_.at(tick.t_s);
+  if (!leader_non_finite_s_ && !finite(leader_state_)) {
+    leader_non_finite_s_ = tick.t_s;
+  }
   if (tick.send) {
     // One packet per agent and period, the same bytes on each of its outgoing links.
     for (std::size_t a = 0; a < outboxes_.size(); ++a) {
@@ -216,7 +224,7 @@ void ConsensusRun::finish(const CsvTable& timeseries, RunResult& result) {
   for (std::size_t i = 0; i < agents_.size(); ++i) {
     finish_agent(i, timeseries, result);
   }
-  result.detail = ConsensusResult{graph_.report()};
+  result.detail = ConsensusResult{graph_.report(), leader_non_finite_s_};
 }
 
 void ConsensusRun::finish_agent(std::size_t i, const CsvTable& table, RunResult& result) const {
