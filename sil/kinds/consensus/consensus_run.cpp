@@ -3,6 +3,7 @@
 #include "firmware/math/quaternion.hpp"
 #include "firmware/model/phantom_omni.hpp"
 #include "firmware/model/two_link_planar.hpp"
+#include "sil/kinds/channel_capacity.hpp"
 #include "sil/report/phase_lag.hpp"
 #include "sil/scenario/toml_reader.hpp"
 #include "sil/sim/run_size.hpp"
@@ -21,12 +22,6 @@ namespace {
 
 bool finite(const control::AgentState& s) {
   return s.pose.allFinite() && s.pose_rate.allFinite() && s.pose_accel.allFinite();
-}
-
-std::size_t channel_capacity(const Scenario& sc) {
-  // Packets in flight at once: the longest delay over the packet period, with margin.
-  const double n = sc.network.delay.max_delay_s() / sc.network.packet_period_s;
-  return static_cast<std::size_t>(std::ceil(n)) + 8U;
 }
 
 // The links into follower i in the graph's order: the leader, then the neighbours j.

@@ -1,6 +1,7 @@
 #include "sil/kinds/teleop/teleop_run.hpp"
 
 #include "sil/common/random.hpp"
+#include "sil/kinds/channel_capacity.hpp"
 #include "sil/sim/run_size.hpp"
 
 #include <algorithm>
@@ -11,11 +12,6 @@ namespace antsm::sil {
 using model::PhantomOmni;
 
 namespace {
-
-std::size_t channel_capacity(const Scenario& sc) {
-  const double n = sc.network.delay.max_delay_s() / sc.network.packet_period_s;
-  return static_cast<std::size_t>(std::ceil(n)) + 8U;
-}
 
 // The device is Table 3.3 itself; the laws' nominal model is (1 - fraction) of it (scenario.hpp).
 ArmPlant<PhantomOmni>::Config device_config(const Scenario& sc, const ArmSpec& arm) {
