@@ -5,6 +5,7 @@
 #include "sil/common/data_file.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/scenario/toml_reader.hpp"
+#include "tests/support/limits_scenario.hpp"
 #include "tests/support/scratch_path.hpp"
 
 #include <gtest/gtest.h>
@@ -22,31 +23,9 @@ namespace {
 namespace data_file_limits_test {
 
 namespace fs = std::filesystem;
-
-std::string chain(const std::string& term, const std::string& op, std::size_t n) {
-  std::string out = term;
-  for (std::size_t i = 1; i < n; ++i) {
-    out += op + term;
-  }
-  return out;
-}
-
-// A scenario whose leader is a task-space expression (or, with kind = "csv", a file).
-std::string scenario_text(const std::string& leader) {
-  return "[scenario]\nname = \"limits\"\nduration_s = 1.0\n[leader]\n" + leader +
-         "\n[network]\nadjacency = [[0]]\nleader_weights = [1]\n[controller]\n"
-         "kind = \"consensus_pd\"\nkp = [60, 60, 60]\nkd = [2, 2, 2]\n[[arm]]\nmodel = \"omni\"\n"
-         "q0 = [0.0, 0.5, -1.0]\n";
-}
-
-std::string load_error(const std::string& text, const std::vector<std::string>& sets = {}) {
-  try {
-    (void)load_scenario_text(text, sets, "limits.toml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::chain;
+using test::limits_scenario;
+using test::load_error;
 
 class DataFileLimits : public ::testing::Test {
  protected:
@@ -62,10 +41,10 @@ class DataFileLimits : public ::testing::Test {
   static std::string error_for(const fs::path& path, bool trace = false) {
     const std::string p = path.string();
     if (trace) {
-      return load_error(scenario_text("kind = \"task\"\nposition = [\"0.1\", \"0\", \"0\"]") +
+      return load_error(limits_scenario("kind = \"task\"\nposition = [\"0.1\", \"0\", \"0\"]") +
                         "[network.delay]\nkind = \"trace\"\nfile = \"" + p + "\"\n");
     }
-    return load_error(scenario_text("kind = \"csv\"\nfile = \"" + p + "\""));
+    return load_error(limits_scenario("kind = \"csv\"\nfile = \"" + p + "\""));
   }
   fs::path dir_ = antsm::test::scratch_path("data");
 };
@@ -147,7 +126,7 @@ TEST_F(DataFileLimits, ScenarioFilesAreCheckedToo) {
 }
 
 TEST(OverrideLimits, LongSetValuesAndKeysAreRefused) {
-  const std::string ok = scenario_text("kind = \"task\"\nposition = [\"0.1\", \"0\", \"0\"]");
+  const std::string ok = limits_scenario("kind = \"task\"\nposition = [\"0.1\", \"0\", \"0\"]");
   const std::string value =
       load_error(ok, {"leader.position.0=\"" + std::string(kMaxOverrideValueChars, '1') + "\""});
   EXPECT_NE(value.find("--set leader.position.0: the value is 16386 characters long; expected at "

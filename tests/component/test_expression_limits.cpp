@@ -4,6 +4,7 @@
 #include "sil/scenario/expression.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/scenario/toml_reader.hpp"
+#include "tests/support/limits_scenario.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,6 +16,10 @@ namespace antsm::sil {
 namespace {
 // Named for the unity build (host-asan), which joins test files into one unit.
 namespace expression_limits_test {
+
+using test::chain;
+using test::limits_scenario;
+using test::load_error;
 
 std::string repeat(const std::string& s, std::size_t n) {
   std::string out;
@@ -29,14 +34,6 @@ std::string nested(std::size_t depth) {
 }
 
 // n terms joined by op: "t+t+...+t" has 2n - 1 nodes.
-std::string chain(const std::string& term, const std::string& op, std::size_t n) {
-  std::string out = term;
-  for (std::size_t i = 1; i < n; ++i) {
-    out += op + term;
-  }
-  return out;
-}
-
 std::string parse_error(const std::string& text) {
   try {
     (void)Expression::parse(text);
@@ -109,26 +106,9 @@ TEST(ExpressionLimits, RealisticExpressionsStayFarBelowTheLimits) {
   }
 }
 
-// A scenario whose leader is a task-space expression (or, with kind = "csv", a file).
-std::string scenario_text(const std::string& leader) {
-  return "[scenario]\nname = \"limits\"\nduration_s = 1.0\n[leader]\n" + leader +
-         "\n[network]\nadjacency = [[0]]\nleader_weights = [1]\n[controller]\n"
-         "kind = \"consensus_pd\"\nkp = [60, 60, 60]\nkd = [2, 2, 2]\n[[arm]]\nmodel = \"omni\"\n"
-         "q0 = [0.0, 0.5, -1.0]\n";
-}
-
-std::string load_error(const std::string& text, const std::vector<std::string>& sets = {}) {
-  try {
-    (void)load_scenario_text(text, sets, "limits.toml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(ExpressionLimits, LoaderErrorsNameTheKey) {
   const auto leader = [](const std::string& x) {
-    return scenario_text("kind = \"task\"\nposition = [\"" + x + "\", \"0\", \"0\"]");
+    return limits_scenario("kind = \"task\"\nposition = [\"" + x + "\", \"0\", \"0\"]");
   };
   EXPECT_EQ(load_error(leader("0.1*sin(t)")), "");
   const std::string deep = load_error(leader(nested(65)));
