@@ -38,14 +38,19 @@ void AtomicFile::commit() {
   }
   out_.close();
   sync_to_disk(tmp_);
-  std::error_code ec;
-  std::filesystem::rename(tmp_, target_, ec);
-  if (ec) {
-    throw std::runtime_error("cannot move " + tmp_.string() + " to " + target_.string() + ": " +
-                             ec.message());
-  }
+  rename_into_place(tmp_, target_);
   committed_ = true;
   sync_to_disk(target_.has_parent_path() ? target_.parent_path() : ".");
+}
+
+void rename_into_place(const std::filesystem::path& temporary,
+                       const std::filesystem::path& target) {
+  std::error_code ec;
+  std::filesystem::rename(temporary, target, ec);
+  if (ec) {
+    throw std::runtime_error("cannot move " + temporary.string() + " to " + target.string() + ": " +
+                             ec.message());
+  }
 }
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& text) {

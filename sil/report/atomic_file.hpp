@@ -36,6 +36,9 @@ class AtomicFile {
 // Writes text to path atomically.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 
+// Renames a finished temporary file over its target; throws std::runtime_error naming both.
+void rename_into_place(const std::filesystem::path& temporary, const std::filesystem::path& target);
+
 // fsync of a file or a folder (its entries); throws std::runtime_error naming the path.
 void sync_to_disk(const std::filesystem::path& path);
 

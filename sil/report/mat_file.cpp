@@ -1,5 +1,6 @@
 #include "sil/report/mat_file.hpp"
 
+#include "sil/report/atomic_file.hpp"
 #include "sil/report/run_report.hpp"
 
 #include <matio.h>
@@ -240,12 +241,7 @@ class MatOutput {
       throw std::runtime_error("write failed for " + target_.string() + " (closing " +
                                tmp_.string() + ")");
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp_, target_, ec);
-    if (ec) {
-      throw std::runtime_error("cannot move " + tmp_.string() + " to " + target_.string() + ": " +
-                               ec.message());
-    }
+    rename_into_place(tmp_, target_);
     committed_ = true;
   }
 
