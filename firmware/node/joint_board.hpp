@@ -132,10 +132,10 @@ class JointBoard {
     // seen no SYNC for the same time applies no torque.
     if (applied_nm_ != 0.0F &&
         (now - last_command_ns_ > allowed || now - last_sync_ns_ > allowed)) {
-      io_.apply_torque(0.0F);
       applied_nm_ = 0.0F;
       publish_statusword();
     }
+    io_.apply_torque(applied_nm_);  // the output stage's own timeout needs a refresh
   }
 
   // The fast loop: samples the encoder and updates the velocity estimate.
@@ -143,6 +143,7 @@ class JointBoard {
     refresh();
     velocity_.sample(io_.encoder_counts(), now, params_.counts_to_rad, params_.velocity_filter_s);
     velocity_.measure(io_);
+    io_.apply_torque(applied_nm_);  // the current loop refreshes the output stage
   }
 
   protocol::NmtState nmt_state() const { return nmt_.state(); }
@@ -171,7 +172,8 @@ class JointBoard {
       return joint_board_may_read(board->od_, e);
     }
     OdResult may_write(const protocol::OdEntry& e, std::int64_t v) const {
-      return joint_board_may_write(board->od_, e, v, board->power_.torque_enabled());
+      return joint_board_may_write(board->od_, board->defaults_.rating, e, v,
+                                   board->power_.torque_enabled());
     }
     void written(const protocol::OdEntry& e) const { board->after_write(e); }
   };
@@ -186,16 +188,18 @@ class JointBoard {
 
   void on_command(const hal::Frame& f, TimeNs now) {
     const auto d = protocol::decode_command(f, f.id, params_.max_torque_permille);
-    if (d.error != protocol::PdoError::kNone) {
-      ++counters_.rejected_commands;
+    // 0x6071's range is +-0x6072 (joint_board_limits.hpp): a decoded target is stored.
+    if (d.error != protocol::PdoError::kNone ||
+        !od_.publish(pdo_.target_torque, d.command.torque_permille[params_.command_slot])) {
+      reject_command(d.error == protocol::PdoError::kLength ? protocol::emcy_code::kPdoLengthError
+                                                            : protocol::emcy_code::kCommandRejected,
+                     now);
       return;
     }
     ++counters_.commands;
+    rejected_in_row_ = 0;
     periods_without_command_ = 0;
     last_command_ns_ = now;
-    // 0x6071's range is the set-up maximum, fixed: a target that a raised 0x6072 lets
-    // through is not stored there, and the previous target stays.
-    od_.publish(pdo_.target_torque, d.command.torque_permille[params_.command_slot]);
     od_.publish(pdo_.controlword, d.command.controlword);
     on_controlword(d.command.controlword);
     // Event-driven targets act at once; so does a controlword that leaves operation enabled
@@ -281,8 +285,27 @@ class JointBoard {
     watchdog_expired(now, protocol::emcy_code::kRpdoTimeout);
   }
 
+  // A command that cannot be applied (wrong length, a torque beyond 0x6072) is not, and the
+  // previous target stays; 0x2125 of them in a row fault the drive like a lost command.
+  void reject_command(std::uint16_t code, TimeNs now) {
+    ++counters_.rejected_commands;
+    od_.publish(pdo_.rejected_commands, static_cast<std::uint16_t>(std::min<std::uint32_t>(
+                                            counters_.rejected_commands, 0xFFFFU)));
+    const bool ready =
+        !power_.faulted() && power_.state() != protocol::PowerState::kNotReadyToSwitchOn;
+    if (++rejected_in_row_ >= params_.reject_limit && ready) {
+      rejected_in_row_ = 0;
+      ++counters_.command_faults;
+      communication_fault(now, code);
+    }
+  }
+
   void watchdog_expired(TimeNs now, std::uint16_t code) {
     ++counters_.watchdog_expiries;
+    communication_fault(now, code);
+  }
+
+  void communication_fault(TimeNs now, std::uint16_t code) {
     power_.fault();
     emergency(code, protocol::error_register::kGeneric | protocol::error_register::kCommunication,
               now);
@@ -299,22 +322,9 @@ class JointBoard {
   }
 
   void apply_torque(std::int32_t counts, TimeNs now) {
-    float tau = 0.0F;
-    if (power_.torque_enabled()) {
-      const float max_nm = params_.max_nm;
-      tau = protocol::from_permille(od_.get(pdo_.target_torque), params_.rated_nm);
-      tau = tau > max_nm ? max_nm : (tau < -max_nm ? -max_nm : tau);
-    } else if (power_.state() == protocol::PowerState::kFault && params_.brake) {
-      const float cap = params_.brake_cap_nm;
-      tau = params_.brake_gain * velocity_.rad_s();
-      tau = tau > cap ? cap : (tau < -cap ? -cap : tau);
-    }
-    const bool below = counts < params_.position_min;
-    const bool above = counts > params_.position_max;
-    outside_limit_ = below || above;
-    if ((below && tau < 0.0F) || (above && tau > 0.0F)) {
-      tau = 0.0F;  // never push further out
-    }
+    float tau = drive_torque(params_, power_, od_.get(pdo_.target_torque), velocity_.rad_s());
+    outside_limit_ = counts < params_.position_min || counts > params_.position_max;
+    tau = guard_position(params_, counts, tau);
     if (outside_limit_ && !limit_reported_) {
       ++counters_.limit_events;
       emergency(protocol::emcy_code::kPositionLimit, protocol::error_register::kGeneric, now);
@@ -332,14 +342,7 @@ class JointBoard {
   }
 
   void publish_statusword() {
-    std::uint16_t info = protocol::statusword::kRemote;
-    if (outside_limit_) {
-      info |= protocol::statusword::kInternalLimit;
-    }
-    od_.publish(pdo_.statusword, power_.statusword(info));
-    const std::uint8_t limit = outside_limit_ ? protocol::error_register::kGeneric : 0;
-    od_.publish(pdo_.error_register,
-                power_.state() == protocol::PowerState::kFault ? error_register_ : limit);
+    publish_drive_state(od_, pdo_, power_, outside_limit_, error_register_);
   }
 
   void emergency(std::uint16_t code, std::uint8_t reg, TimeNs /*now*/) {
@@ -383,6 +386,7 @@ class JointBoard {
   TimeNs last_command_ns_ = 0;
   TimeNs last_sync_ns_ = 0;
   std::int32_t periods_without_command_ = 0;
+  std::uint32_t rejected_in_row_ = 0;
   std::uint32_t syncs_since_feedback_ = 0;
   JointVelocity velocity_{};
   float applied_nm_ = 0.0F;

@@ -20,12 +20,15 @@
 //  - the command slot 0x2124 rewrites the RPDO mapping: only while a mapping could be written
 //    (0x06010000);
 //  - the RPDO transmission types 241-253 are reserved (0x06090030);
+//  - the drive's limits 0x6072, 0x6076, 0x607D and 0x608F against the hardware rating and
+//    each other (joint_board_limits.hpp);
 //  - the event timer 0x1400:05 sets the watchdog 0x2120 to the longest that trips within
 //    it: at least one SYNC period more than one period (0x06090032 below), at most 255; a
 //    cycle period 0x1006 that would take 0x2120 out of 1..255 is refused (0x06040043).
 #pragma once
 
 #include "firmware/node/joint_board_dictionary.hpp"
+#include "firmware/node/joint_board_limits.hpp"
 #include "firmware/protocol/error_history.hpp"
 #include "firmware/protocol/od_result.hpp"
 
@@ -180,8 +183,9 @@ constexpr WatchdogFromTimer watchdog_from_event_timer(std::int64_t ms, std::uint
 }
 
 // The rules above for one write of `v` to `e`.
-inline OdResult joint_board_may_write(const JointBoardDictionary& d, const protocol::OdEntry& e,
-                                      std::int64_t v, bool torque_enabled) {
+inline OdResult joint_board_may_write(const JointBoardDictionary& d, const JointRating& rating,
+                                      const protocol::OdEntry& e, std::int64_t v,
+                                      bool torque_enabled) {
   if (torque_enabled && e.index != od::kControlword) {
     return OdResult::kDeviceState;  // the controlword is a command: a master may disable
   }
@@ -226,7 +230,7 @@ inline OdResult joint_board_may_write(const JointBoardDictionary& d, const proto
     case od::kTpdo1Mapping:
       return check_mapping(d, e, v, false);
     default:
-      return OdResult::kOk;
+      return check_drive_limits(d, rating, e, v);
   }
 }
 
@@ -252,13 +256,15 @@ inline void follow_write(JointBoardDictionary& d, const protocol::OdEntry& e) {
       d.set(entry::rpdo1_map(k), rpdo1_default_map(static_cast<std::uint8_t>(e.value), k));
     }
   }
+  follow_limits(d, e);
 }
 
 // A set-up the dictionary's ranges cannot judge: the command PDO's COB-ID must be a valid
-// one a client could have written.
-constexpr bool joint_board_set_up_valid(const JointBoardDefaults& d) {
+// one a client could have written, and the limits within the hardware rating.
+inline bool joint_board_set_up_valid(const JointBoardDefaults& d) {
   return (d.rpdo_cob_id & od::kCobInvalid) == 0 &&
-         check_cob_id(CobRole::kRpdo, od::kCobInvalid, d.rpdo_cob_id) == OdResult::kOk;
+         check_cob_id(CobRole::kRpdo, od::kCobInvalid, d.rpdo_cob_id) == OdResult::kOk &&
+         defaults_within_rating(d);
 }
 
 inline OdResult joint_board_may_read(const JointBoardDictionary& d, const protocol::OdEntry& e) {

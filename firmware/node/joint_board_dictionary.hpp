@@ -9,6 +9,7 @@
 #pragma once
 
 #include "firmware/node/firmware_version.hpp"
+#include "firmware/node/joint_rating.hpp"
 #include "firmware/protocol/cob_id.hpp"
 #include "firmware/protocol/object_dictionary.hpp"
 
@@ -68,6 +69,8 @@ inline constexpr std::uint16_t kWatchdogReaction = 0x2121;  // 0 torque off, 1 v
 inline constexpr std::uint16_t kBrakeDamping = 0x2122;      // mN m s / rad
 inline constexpr std::uint16_t kBrakeTorqueCap = 0x2123;    // per mille
 inline constexpr std::uint16_t kCommandSlot = 0x2124;       // this joint's slot in the command PDO
+inline constexpr std::uint16_t kRejectLimit = 0x2125;       // rejected commands in a row: fault
+inline constexpr std::uint16_t kRejectedCommands = 0x2126;  // rejected commands since boot
 inline constexpr std::uint32_t kDeviceTypeServoDrive = 0x00020192;  // CiA 402, servo drive
 inline constexpr std::uint32_t kModeBitCst = 1U << 9U;  // 0x6502: cyclic synchronous torque
 // COB-ID bits (CiA 301 7.5.2.33/35): 31 the object does not exist / is not valid, 30 no
@@ -145,6 +148,8 @@ inline constexpr OdKey<std::uint8_t> kWatchdogReaction{od::kWatchdogReaction};
 inline constexpr OdKey<std::uint16_t> kBrakeDamping{od::kBrakeDamping};
 inline constexpr OdKey<std::uint16_t> kBrakeTorqueCap{od::kBrakeTorqueCap};
 inline constexpr OdKey<std::uint8_t> kCommandSlot{od::kCommandSlot};
+inline constexpr OdKey<std::uint8_t> kRejectLimit{od::kRejectLimit};
+inline constexpr OdKey<std::uint16_t> kRejectedCommands{od::kRejectedCommands};
 }  // namespace entry
 
 // The command PDO's layout (joint_pdo.hpp): three INT16 torque slots, this board's mapped
@@ -165,8 +170,10 @@ inline constexpr std::array<std::uint32_t, kTpdo1MappedObjects> kTpdo1Map{
     od::mapping(od::kStatusword, 0, 16)};
 
 // Defaults that a project's set-up (or an SDO client) overrides: the Phantom Omni joint 1
-// of Table 3.4 (0.30 N m) with a 15,000-count encoder.
+// of Table 3.4 (0.30 N m) with a 15,000-count encoder. The rating is the hardware's and no
+// client changes it; the self-test refuses defaults beyond it.
 struct JointBoardDefaults {
+  JointRating rating{};
   std::uint32_t vendor_id = 0x00000000;     // unregistered
   std::uint32_t product_code = 0x414E5453;  // "ANTS"
   std::uint32_t revision = 0x00010000;
@@ -189,6 +196,7 @@ struct JointBoardDefaults {
   // The CiA 301 default is 0 (pre-operational); 1 keeps the board operational after an
   // RPDO timeout, so that its own fault reaction 0x2121 (the viscous brake) can act.
   std::uint8_t communication_error = od::kErrorNoStateChange;
+  std::uint8_t reject_limit = 3;  // a master whose commands cannot be applied faults the drive
 };
 
 // The RPDO event timer 0x1400:05 (ms) that the watchdog 0x2120 (SYNC periods) gives at the
@@ -299,6 +307,8 @@ constexpr void joint_board_drive_objects(const JointBoardDefaults& v, Row&& row)
   row("Brake damping (mN m s/rad)", entry::kBrakeDamping, kReadWrite, v.brake_damping);
   row("Brake torque cap", entry::kBrakeTorqueCap, kReadWrite, 0, 1000, v.brake_cap_permille);
   row("Command slot", entry::kCommandSlot, kReadWrite, 0, 2, v.slot);
+  row("Rejected commands before fault", entry::kRejectLimit, kReadWrite, 1, 255, v.reject_limit);
+  row("Rejected commands", entry::kRejectedCommands, kReadOnly, 0);
 }
 
 template <typename Row>
@@ -340,6 +350,7 @@ struct JointBoardTableUse {
       ok = d->add(e, r.text) && ok;
     } else if (e.type != protocol::OdType::kVisibleString &&
                (!communication_only || e.index < 0x2000)) {
+      d->set_range(e.index, e.sub, e.min, e.max);  // a range that followed another object
       d->set(e.index, e.sub, e.value);
     }
   }

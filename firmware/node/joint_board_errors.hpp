@@ -6,6 +6,7 @@
 
 #include "firmware/node/joint_board_parameters.hpp"
 #include "firmware/node/joint_board_process_data.hpp"
+#include "firmware/protocol/cia402_power.hpp"
 #include "firmware/protocol/emcy.hpp"
 #include "firmware/protocol/error_history.hpp"
 
@@ -18,6 +19,21 @@ inline void record_error(JointBoardDictionary& od, const JointBoardProcessData& 
   protocol::push_error(
       od, pdo.error_count, pdo.error_history,
       static_cast<std::uint32_t>(code) | (static_cast<std::uint32_t>(slot) << 16U));
+}
+
+// The statusword 0x6041 (remote; internal limit while outside 0x607D) and the error register
+// 0x1001: in fault the fault's register, otherwise the generic bit while outside 0x607D.
+inline void publish_drive_state(JointBoardDictionary& od, const JointBoardProcessData& pdo,
+                                const protocol::PowerStateMachine& power, bool outside_limit,
+                                std::uint8_t fault_register) {
+  std::uint16_t info = protocol::statusword::kRemote;
+  if (outside_limit) {
+    info |= protocol::statusword::kInternalLimit;
+  }
+  od.publish(pdo.statusword, power.statusword(info));
+  const std::uint8_t limit = outside_limit ? protocol::error_register::kGeneric : 0;
+  od.publish(pdo.error_register,
+             power.state() == protocol::PowerState::kFault ? fault_register : limit);
 }
 
 inline protocol::CanFrame emcy_frame(const JointBoardParameters& p, std::uint8_t node,

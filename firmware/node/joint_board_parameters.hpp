@@ -10,6 +10,8 @@
 
 #include "firmware/math/types.hpp"
 #include "firmware/node/joint_board_dictionary.hpp"
+#include "firmware/protocol/cia402_power.hpp"
+#include "firmware/protocol/joint_pdo.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -45,6 +47,7 @@ struct JointBoardParameters {
   std::int32_t position_max = 0;          // 0x607D:2
   float velocity_filter_s = 0.0F;         // 0x2111 (0: no filter)
   std::uint8_t command_slot = 0;          // 0x2124
+  std::uint8_t reject_limit = 1;          // 0x2125
   bool complete = false;  // every object was there with its type (part of the self-test)
 };
 
@@ -91,8 +94,31 @@ inline JointBoardParameters read_joint_board_parameters(const JointBoardDictiona
   p.position_max = get(entry::kPositionMax);
   p.velocity_filter_s = static_cast<float>(get(entry::kVelocityFilter)) * 1e-6F;
   p.command_slot = get(entry::kCommandSlot);
+  p.reject_limit = get(entry::kRejectLimit);
   p.complete = complete;
   return p;
+}
+
+// The torque the drive applies before its position guard: in operation enabled the target
+// 0x6071 clipped to 0x6072; in fault with the brake reaction 0x2121 = 1 the viscous brake,
+// capped; zero otherwise.
+inline float drive_torque(const JointBoardParameters& p, const protocol::PowerStateMachine& power,
+                          std::int16_t target_permille, float velocity_rad_s) {
+  if (power.torque_enabled()) {
+    const float tau = protocol::from_permille(target_permille, p.rated_nm);
+    return std::clamp(tau, -p.max_nm, p.max_nm);
+  }
+  if (power.state() == protocol::PowerState::kFault && p.brake) {
+    return std::clamp(p.brake_gain * velocity_rad_s, -p.brake_cap_nm, p.brake_cap_nm);
+  }
+  return 0.0F;
+}
+
+// The position guard 0x607D: no torque that drives the joint further past a limit.
+inline float guard_position(const JointBoardParameters& p, std::int32_t counts, float tau) {
+  const bool below = counts < p.position_min;
+  const bool above = counts > p.position_max;
+  return (below && tau < 0.0F) || (above && tau > 0.0F) ? 0.0F : tau;
 }
 
 // 0x606C: a velocity in increments per second, saturated to INT32 (a non-finite estimate

@@ -14,7 +14,8 @@ namespace antsm::node {
 struct JointBoardCounters {
   std::uint32_t syncs = 0;
   std::uint32_t commands = 0;
-  std::uint32_t rejected_commands = 0;  // wrong DLC or torque out of range
+  std::uint32_t rejected_commands = 0;  // wrong DLC or torque out of range (0x2126)
+  std::uint32_t command_faults = 0;     // 0x2125 rejected commands in a row faulted the drive
   std::uint32_t watchdog_expiries = 0;
   std::uint32_t limit_events = 0;
   std::uint32_t tx_failures = 0;  // the bus refused a frame (mailboxes full, bus off)
@@ -29,8 +30,9 @@ struct JointBoardProcessData {
   protocol::OdSlot<std::int16_t> target_torque;
   protocol::OdSlot<std::int16_t> torque_actual;
   protocol::OdSlot<std::int16_t> velocity;
-  protocol::OdSlot<std::int32_t> velocity_actual;  // 0x606C
-  protocol::OdSlot<std::uint8_t> error_count;      // 0x1003:00
+  protocol::OdSlot<std::int32_t> velocity_actual;     // 0x606C
+  protocol::OdSlot<std::uint8_t> error_count;         // 0x1003:00
+  protocol::OdSlot<std::uint16_t> rejected_commands;  // 0x2126
   std::array<protocol::OdSlot<std::uint32_t>, kErrorHistoryLength> error_history{};
 
   // Every object found with its type (part of the board's self-test).
@@ -41,7 +43,8 @@ struct JointBoardProcessData {
     }
     return error_register.valid() && controlword.valid() && statusword.valid() &&
            position_actual.valid() && target_torque.valid() && torque_actual.valid() &&
-           velocity.valid() && velocity_actual.valid() && error_count.valid() && history;
+           velocity.valid() && velocity_actual.valid() && error_count.valid() &&
+           rejected_commands.valid() && history;
   }
 };
 
@@ -56,6 +59,7 @@ inline JointBoardProcessData find_joint_board_process_data(const JointBoardDicti
   p.velocity = d.slot(entry::kVelocity16);
   p.velocity_actual = d.slot(entry::kVelocityActual);
   p.error_count = d.slot(entry::kErrorCount);
+  p.rejected_commands = d.slot(entry::kRejectedCommands);
   for (std::uint8_t k = 0; k < kErrorHistoryLength; ++k) {
     p.error_history[k] = d.slot(entry::error_history(static_cast<std::uint8_t>(k + 1)));
   }

@@ -191,6 +191,9 @@ class PowerStateMachine {
 
   PowerState state() const { return state_; }
   bool torque_enabled() const { return state_ == PowerState::kOperationEnabled; }
+  bool faulted() const {
+    return state_ == PowerState::kFault || state_ == PowerState::kFaultReactionActive;
+  }
   std::uint16_t statusword(std::uint16_t informative = 0) const {
     return static_cast<std::uint16_t>(state_bits(state_) | (informative & 0xFF90U) |
                                       (state_ != PowerState::kNotReadyToSwitchOn &&

@@ -19,6 +19,7 @@ inline constexpr std::uint16_t kCanOverrun = 0x8110;       // CAN overrun (objec
 inline constexpr std::uint16_t kCanErrorPassive = 0x8120;  // CAN in error passive mode
 inline constexpr std::uint16_t kHeartbeatError = 0x8130;   // life guard / heartbeat error
 inline constexpr std::uint16_t kRecoveredBusOff = 0x8140;  // recovered from bus off
+inline constexpr std::uint16_t kCommandRejected = 0x8200;  // protocol error: not applicable
 inline constexpr std::uint16_t kPdoLengthError = 0x8210;   // PDO not processed: length
 inline constexpr std::uint16_t kRpdoTimeout = 0x8250;      // RPDO timeout (watchdog)
 inline constexpr std::uint16_t kSyncLost = 0x8100;         // communication: no SYNC (watchdog)

@@ -123,6 +123,20 @@ class ObjectDictionary {
     return e != nullptr && store(*e, v) == OdResult::kOk;
   }
 
+  // A range that follows another object (0x6071's follows 0x6072): the node moves it, within
+  // the type's range; a value outside the new range goes to its nearer end.
+  bool set_range(std::uint16_t index, std::uint8_t sub, std::int64_t min, std::int64_t max) {
+    OdEntry* e = find_entry(index, sub);
+    if (e == nullptr || min > max || min < od_type_min(e->type) || max > od_type_max(e->type)) {
+      return false;
+    }
+    e->min = min;
+    e->max = max;
+    e->value = e->value < min ? min : (e->value > max ? max : e->value);
+    ++revision_;
+    return true;
+  }
+
   // Typed, by key (a search). get() answers 0 if there is no entry of that key and type.
   template <OdValue T>
   bool holds(OdKey<T> key) const {

@@ -281,6 +281,11 @@ EdsDevice joint_board_device() {
       "Reset communication restores 0x1000-0x1FFF, reset node every object.",
       "0x1003:0 accepts only 0; 0x1029:1 defaults to 1 so the drive's own fault",
       "reaction 0x2121 acts after an RPDO timeout (CiA 301's default 0 would stop it).",
+      "Hardware rating (built in, not an object): 0x6072 x 0x6076 never above the peak",
+      "torque and 0x607D within the travel (else 0x06090031/32), 0x607D:1 <= 0x607D:2 and",
+      "0x608F keeps 0x607D within the travel (else 0x06040043). 0x6071's range is",
+      "+-0x6072. A command beyond 0x6072 or not 8 bytes is not applied and counts in",
+      "0x2126; 0x2125 of them in a row fault the drive (EMCY 0x8200, or 0x8210 for length).",
   };
   return d;
 }

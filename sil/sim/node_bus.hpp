@@ -28,6 +28,7 @@
 #include "firmware/node/joint_board.hpp"
 #include "hal/loopback/loopback_bus.hpp"
 #include "sil/common/hex.hpp"
+#include "sil/sim/sim_drive.hpp"
 
 #include <algorithm>
 #include <array>
@@ -42,19 +43,6 @@
 
 namespace antsm::sil {
 
-// A joint's hardware as its board sees it: the latched encoder count, the velocity when the
-// scenario's sensor measures it (sensor.velocity = "measured"), and the torque request.
-struct SimJoint {
-  std::int32_t counts = 0;
-  float velocity = 0.0F;
-  bool has_velocity = false;
-  float torque_nm = 0.0F;
-  std::int32_t encoder_counts() const { return counts; }
-  bool velocity_valid() const { return has_velocity; }
-  float velocity_rad_s() const { return velocity; }
-  void apply_torque(float t) { torque_nm = t; }
-};
-
 using BusTap = std::function<void(const hal::Frame&)>;
 
 // Encoder increments per revolution when the scenario models an ideal encoder: the largest
@@ -68,6 +56,7 @@ struct NodeBusConfig {
   double counts_per_rev = kIdealCountsPerRev;                         // 0x608F
   TimeNs period = 1'000'000;                                          // SYNC period
   double bitrate_bps = 1'000'000.0;
+  TimeNs output_timeout = kDefaultOutputTimeout;  // each drive's output stage
 };
 
 struct NodeBusStats {
@@ -142,10 +131,13 @@ class NodeBus {
       ac.rated_torque_nm[k] = c.rated_torque_nm[k];
       ac.counts_per_rev[k] = c.counts_per_rev;
       ports_[k] = &bus_.attach();
+      joints_[k].clock = &clock_;
+      joints_[k].output_timeout = c.output_timeout;
       boards_[k] =
           std::make_unique<Board>(*ports_[k], joints_[k], ac.joint_nodes[k], board_defaults(c, k));
     }
     arm_ = std::make_unique<Arm>(*arm_port_, ac);
+    running_.fill(true);
   }
 
   // Set-up, before boot(): called with every frame on the wire, stamped with the nodes'
@@ -158,6 +150,7 @@ class NodeBus {
   // are not enabled within kBootPeriods (a wiring or dictionary error).
   void boot(const JointVector& q, const JointVector* qd) {
     latch(q);
+    clock_ = 0;
     arm_->boot(0);
     for (auto& b : boards_) {
       b->boot(0);
@@ -165,6 +158,7 @@ class NodeBus {
     Idle idle;
     for (int p = 0; p < kBootPeriods; ++p) {
       const TimeNs t = static_cast<TimeNs>(p) * config_.period;
+      clock_ = t;
       for (auto& b : boards_) {
         b->on_sample(t);
       }
@@ -197,10 +191,27 @@ class NodeBus {
       joints_[k].has_velocity = qd != nullptr;
       joints_[k].velocity = qd != nullptr ? static_cast<float>((*qd)(static_cast<int>(k))) : 0.0F;
     }
-    for (auto& b : boards_) {
-      b->on_sample(t + offset_);
+    clock_ = t + offset_;
+    for (std::size_t k = 0; k < kJoints; ++k) {
+      if (running_[k]) {
+        boards_[k]->on_sample(clock_);
+      }
     }
   }
+
+  // A board's processor stops (crash, hang, loss of its logic supply: false) or starts
+  // again from power-on (true), at the node time of the last event. A stopped board handles
+  // nothing and sends nothing; its output stage times out on its own (sim_drive.hpp).
+  void set_board_running(std::size_t k, bool running) {
+    if (k >= kJoints || running_[k] == running) {
+      return;
+    }
+    running_[k] = running;
+    if (running) {
+      boards_[k]->boot(clock_);
+    }
+  }
+  bool board_running(std::size_t k) const { return k < kJoints && running_[k]; }
 
   // Steps 2-4 of a period at sim time now; law(s) gets the bus's joint state in s.q, s.qd
   // (s.now = now) and returns the torque.
@@ -216,11 +227,11 @@ class NodeBus {
     return p;
   }
 
-  // The torque each board applies until the next SYNC, N m.
+  // The torque each drive's output stage delivers now (until the next SYNC), N m.
   JointVector applied_torque() const {
     JointVector t;
     for (std::size_t k = 0; k < kJoints; ++k) {
-      t(static_cast<int>(k)) = static_cast<double>(joints_[k].torque_nm);
+      t(static_cast<int>(k)) = static_cast<double>(joints_[k].output_nm(clock_));
     }
     return t;
   }
@@ -286,6 +297,11 @@ class NodeBus {
     d.encoder_counts = static_cast<std::uint32_t>(std::lround(c.counts_per_rev));
     d.position_min = std::numeric_limits<std::int32_t>::min();  // the plant's hard stops act
     d.position_max = std::numeric_limits<std::int32_t>::max();
+    // The hardware: the scenario's torque limit is the joint's peak, the plant has its stops.
+    d.rating.peak_torque_mnm = static_cast<std::uint32_t>(
+        (std::uint64_t{d.rated_torque_mnm} * d.max_torque_permille + 999U) / 1000U);
+    d.rating.travel_min_rad = -std::numeric_limits<float>::infinity();
+    d.rating.travel_max_rad = std::numeric_limits<float>::infinity();
     return d;
   }
 
@@ -300,12 +316,16 @@ class NodeBus {
   }
 
   void dispatch(TimeNs t) {
+    clock_ = t;
     hal::Frame f;
     while (arm_port_->receive(f)) {
       arm_->on_frame(f, t);
     }
     for (std::size_t k = 0; k < kJoints; ++k) {
       while (ports_[k]->receive(f)) {
+        if (!running_[k]) {
+          continue;  // the controller's FIFO is read by nobody; counted as nothing
+        }
         boards_[k]->on_frame(f, t);
         if (f.id == arm_->command_cob_id() && command_seen_ < 0) {
           command_seen_ = t;
@@ -319,8 +339,10 @@ class NodeBus {
     bus_.advance(t0);  // the medium is idle up to t0: what is sent now starts at t0
     dispatch(t0);
     arm_->on_tick(t0);
-    for (auto& b : boards_) {
-      b->on_tick(t0);
+    for (std::size_t k = 0; k < kJoints; ++k) {
+      if (running_[k]) {
+        boards_[k]->on_tick(t0);
+      }
     }
     // Event-driven: from one frame's end (its delivery) to the next; frames the nodes send
     // in reply start at the next advance() at the same instant.
@@ -362,6 +384,8 @@ class NodeBus {
   std::array<SimJoint, kJoints> joints_{};
   std::array<std::unique_ptr<Board>, kJoints> boards_{};
   std::unique_ptr<Arm> arm_;
+  std::array<bool, kJoints> running_{};  // set in the constructor: every board runs
+  TimeNs clock_ = 0;                     // node time of the event being handled (the drives' clock)
   TimeNs offset_ = 0;
   TimeNs command_seen_ = -1;
   NodeBusStats boot_counts_{};

@@ -108,27 +108,38 @@ std::string report(const Measurements& m, const std::array<std::unique_ptr<Board
   return o.str();
 }
 
+// The Omni's three boards (Table 3.4: torque limits, travel) on `interface`.
+antsm::node::JointBoardDefaults omni_board(std::size_t k) {
+  const auto limits = antsm::model::PhantomOmni::limits();
+  const int j = static_cast<int>(k);
+  antsm::node::JointBoardDefaults d;
+  d.slot = static_cast<std::uint8_t>(k);
+  d.rated_torque_mnm = static_cast<std::uint32_t>(std::lround(1e3 * limits.torque_max(j)));
+  d.encoder_counts = static_cast<std::uint32_t>(kCountsPerRev);
+  d.position_min = static_cast<std::int32_t>(
+      std::floor(limits.position_min(j) * kCountsPerRev / (2 * std::numbers::pi)));
+  d.position_max = static_cast<std::int32_t>(
+      std::ceil(limits.position_max(j) * kCountsPerRev / (2 * std::numbers::pi)));
+  d.rpdo_transmission = antsm::node::od::kTransmissionEventDriven;
+  // The hardware: its torque limit, its travel (one increment wider, as the software limits
+  // above are the increments that contain it).
+  d.rating.peak_torque_mnm = d.rated_torque_mnm;
+  const double increment = 2 * std::numbers::pi / kCountsPerRev;
+  d.rating.travel_min_rad = static_cast<float>(limits.position_min(j) - increment);
+  d.rating.travel_max_rad = static_cast<float>(limits.position_max(j) + increment);
+  return d;
+}
+
 int run(const Options& o) {
   std::array<std::unique_ptr<Port>, kJoints> ports;
   std::array<Port*, kJoints> raw{};
   std::array<SimJoint, kJoints> joints{};
   std::array<std::unique_ptr<Board>, kJoints> boards;
-  const auto limits = antsm::model::PhantomOmni::limits();
   for (std::size_t k = 0; k < kJoints; ++k) {
     ports[k] = open_or_die(o.interface);
     raw[k] = ports[k].get();
-    antsm::node::JointBoardDefaults d;
-    d.slot = static_cast<std::uint8_t>(k);
-    d.rated_torque_mnm =
-        static_cast<std::uint32_t>(std::lround(1e3 * limits.torque_max(static_cast<int>(k))));
-    d.encoder_counts = static_cast<std::uint32_t>(kCountsPerRev);
-    d.position_min = static_cast<std::int32_t>(std::floor(limits.position_min(static_cast<int>(k)) *
-                                                          kCountsPerRev / (2 * std::numbers::pi)));
-    d.position_max = static_cast<std::int32_t>(std::ceil(limits.position_max(static_cast<int>(k)) *
-                                                         kCountsPerRev / (2 * std::numbers::pi)));
-    d.rpdo_transmission = antsm::node::od::kTransmissionEventDriven;
-    boards[k] =
-        std::make_unique<Board>(*ports[k], joints[k], static_cast<std::uint8_t>(0x11 + k), d);
+    boards[k] = std::make_unique<Board>(*ports[k], joints[k], static_cast<std::uint8_t>(0x11 + k),
+                                        omni_board(k));
   }
   antsm::sil::ArmPlant<antsm::model::PhantomOmni>::Config pc;
   pc.physics_step_s = 1.0 / o.physics_hz;
@@ -139,6 +150,10 @@ int run(const Options& o) {
   const std::int64_t t0 = monotonic_ns();
   const auto h_ns = static_cast<std::int64_t>(std::llround(1e9 / o.physics_hz));
   latch(plant.q(), joints);
+  std::int64_t clock = t0;  // the drives' output stages time out on it (sim_drive.hpp)
+  for (auto& j : joints) {
+    j.clock = &clock;
+  }
   for (auto& b : boards) {
     b->boot(t0);
   }
@@ -146,14 +161,16 @@ int run(const Options& o) {
   while (!antsm::sil::vcan::stop_requested() &&
          next - t0 < static_cast<std::int64_t>(o.seconds * 1e9)) {
     antsm::sil::vcan::wait_any(raw, next);
+    clock = monotonic_ns();
     handle_frames(ports, boards, m);
     const std::int64_t now = monotonic_ns();
+    clock = now;
     if (now < next) {
       continue;
     }
     antsm::Vec3 tau;
     for (std::size_t k = 0; k < kJoints; ++k) {
-      tau(static_cast<int>(k)) = static_cast<double>(joints[k].torque_nm);
+      tau(static_cast<int>(k)) = static_cast<double>(joints[k].output_nm(now));
     }
     // The joints' holding brakes release when the drives are enabled (as on the Omni's
     // motors with brakes, or a robot under an operator's enable): until then the arm stands.

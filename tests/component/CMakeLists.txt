@@ -12,6 +12,7 @@ add_executable(antsm_component_tests
   test_agent_wire.cpp
   test_udp_link.cpp
   test_arm_bus.cpp
+  test_board_crash.cpp
   test_arm_boot.cpp
   test_plant.cpp
   test_scenario.cpp

@@ -41,6 +41,7 @@ set(antsm_unit_sources
   test_object_dictionary.cpp
   test_agent_packet.cpp
   test_joint_board.cpp
+  test_joint_board_limits.cpp
   test_joint_board_dictionary.cpp
   test_joint_board_parameters.cpp
   test_joint_board_standard_objects.cpp

@@ -99,7 +99,10 @@ class JointBoardParametersTest : public ::testing::Test {
 };
 
 TEST_F(JointBoardParametersTest, RatedTorqueScalesTargetAndActualTorque) {
-  write(od::kRatedTorque, 0, 600, 4);  // 0x6076: 0.6 N m instead of 0.3
+  // 0x6076: 0.6 N m instead of 0.3, with 0x6072 halved first: the torque limit stays within
+  // the joint's 0.3 N m rating (joint_board_limits.hpp).
+  write(od::kMaxTorque, 0, 500, 2);
+  write(od::kRatedTorque, 0, 600, 4);
   enable();
   period(500, cw::kEnableOperationCmd);
   EXPECT_FLOAT_EQ(joint.torque, 0.30F);

@@ -117,7 +117,8 @@ inline node::JointBoardDefaults board_defaults() {
   d.encoder_counts = static_cast<std::uint32_t>(kCountsPerRev);
   d.position_min = -kLimitCounts;
   d.position_max = kLimitCounts;
-  d.velocity_filter_us = 2000;  // 0x2111: 2 ms low-pass on the 10 kHz differences
+  d.rating.peak_torque_mnm = d.rated_torque_mnm;  // 0x6072 at its default, 1000 per mille
+  d.velocity_filter_us = 2000;                    // 0x2111: 2 ms low-pass on the 10 kHz differences
   return d;
 }
 
