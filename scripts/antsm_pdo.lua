@@ -1,10 +1,12 @@
 -- Wireshark dissector for the process data of antsm's arm buses (firmware/protocol/joint_pdo.hpp):
 --   feedback TPDO of each joint board, COB-ID 0x180 + node-ID (0x181-0x1FF), 8 bytes:
 --     position actual 0x6064 (INT32, increments), velocity 0x2110 (INT16, mrad/s),
---     statusword 0x6041 (UINT16, with its CiA 402 state);
+--     statusword 0x6041 (UINT16, with its CiA 402 state and in bits 14-15 the board's
+--     feedback alive counter);
 --   command RPDO shared by an arm's boards, COB-ID 0x200 + the arm controller's node-ID
 --   (0x201-0x27F), 8 bytes: target torque 0x6071 of slots 0, 1, 2 (INT16, per mille of each
---   board's rated torque 0x6076), controlword 0x6040 (UINT16, with its command).
+--   board's rated torque 0x6076), controlword 0x6040 (UINT16, with its command and in bits
+--   12-15 the arm controller's alive counter; firmware/node/command_freshness.hpp).
 -- Load it with `tshark -X lua_script:scripts/antsm_pdo.lua -r bus-F1.pcap` or copy it into
 -- Wireshark's personal plugins folder. It takes these CAN-IDs from the "can.id" table, so
 -- the other CANopen frames stay with Wireshark's own dissector (-d can.subdissector,canopen).
@@ -31,6 +33,7 @@ f.sw_quick = ProtoField.bool("antsm.statusword.quick_stop", "Quick stop (0: acti
 f.sw_disabled = ProtoField.bool("antsm.statusword.switch_on_disabled", "Switch on disabled", 16, nil, 0x0040)
 f.sw_remote = ProtoField.bool("antsm.statusword.remote", "Remote", 16, nil, 0x0200)
 f.sw_limit = ProtoField.bool("antsm.statusword.internal_limit", "Internal limit active (0x607D)", 16, nil, 0x0800)
+f.sw_alive = ProtoField.uint16("antsm.statusword.alive", "Feedback alive counter", base.DEC, nil, 0xC000)
 f.torque0 = ProtoField.int16("antsm.torque0", "Target torque 0x6071, slot 0 (per mille)")
 f.torque1 = ProtoField.int16("antsm.torque1", "Target torque 0x6071, slot 1 (per mille)")
 f.torque2 = ProtoField.int16("antsm.torque2", "Target torque 0x6071, slot 2 (per mille)")
@@ -42,6 +45,7 @@ f.cw_quick = ProtoField.bool("antsm.controlword.quick_stop", "Quick stop (0: act
 f.cw_enable = ProtoField.bool("antsm.controlword.enable_operation", "Enable operation", 16, nil, 0x0008)
 f.cw_reset = ProtoField.bool("antsm.controlword.fault_reset", "Fault reset", 16, nil, 0x0080)
 f.cw_halt = ProtoField.bool("antsm.controlword.halt", "Halt", 16, nil, 0x0100)
+f.cw_alive = ProtoField.uint16("antsm.controlword.alive", "Command alive counter", base.DEC, nil, 0xF000)
 
 local malformed = ProtoExpert.new("antsm.malformed", "PDO of the wrong length",
                                   expert.group.MALFORMED, expert.severity.ERROR)
@@ -86,7 +90,7 @@ local function feedback(tvb, pinfo, tree, node)
   s:append_text(" (" .. state .. ")")
   s:add(f.state, tvb(6, 2), state)
   for _, flag in ipairs({ f.sw_ready, f.sw_on, f.sw_enabled, f.sw_fault, f.sw_voltage, f.sw_quick,
-                         f.sw_disabled, f.sw_remote, f.sw_limit }) do
+                         f.sw_disabled, f.sw_remote, f.sw_limit, f.sw_alive }) do
     s:add_le(flag, tvb(6, 2))
   end
   pinfo.cols.info = string.format("Feedback node 0x%02X: %d inc, %d mrad/s, %s", node, pos, vel, state)
@@ -103,7 +107,8 @@ local function command(tvb, pinfo, tree, node)
   local c = tree:add_le(f.controlword, tvb(6, 2))
   c:append_text(" (" .. name .. ")")
   c:add(f.command, tvb(6, 2), name)
-  for _, flag in ipairs({ f.cw_on, f.cw_voltage, f.cw_quick, f.cw_enable, f.cw_reset, f.cw_halt }) do
+  for _, flag in ipairs({ f.cw_on, f.cw_voltage, f.cw_quick, f.cw_enable, f.cw_reset, f.cw_halt,
+                         f.cw_alive }) do
     c:add_le(flag, tvb(6, 2))
   end
   pinfo.cols.info = string.format("Command of node 0x%02X: %d, %d, %d per mille, %s", node,

@@ -57,6 +57,8 @@ struct BoardBootPlan {
   std::uint32_t period_us = 1000;
   std::uint16_t heartbeat_ms = 100;
   std::uint8_t watchdog_periods = 3;
+  std::uint8_t alive_step = 2;       // 0x2127 (0: the board checks no counter)
+  std::uint32_t sync_window_us = 0;  // 0x1007 (0: no window)
 };
 
 struct BootOp {
@@ -69,7 +71,7 @@ struct BootOp {
   BootErrorCode code = BootErrorCode::kConfiguration;
 };
 
-inline constexpr std::size_t kBootSteps = 22;
+inline constexpr std::size_t kBootSteps = 24;
 
 // Steps 0-7 (identity and ratings) of a board's boot; nullopt: skipped.
 constexpr std::optional<BootOp> board_identity_op(const BoardBootPlan& p, std::size_t s) {
@@ -104,7 +106,7 @@ constexpr std::optional<BootOp> board_identity_op(const BoardBootPlan& p, std::s
   }
 }
 
-// Steps 8-21 of a board's boot: its PDO configuration written, or (not configure) checked.
+// Steps 8-23 of a board's boot: its PDO configuration written, or (not configure) checked.
 // `cycle_read` is the board's 0x1006 as read at step 8.
 constexpr std::optional<BootOp> board_configuration_op(const BoardBootPlan& p, std::size_t s,
                                                        std::uint32_t cycle_read) {
@@ -152,6 +154,10 @@ constexpr std::optional<BootOp> board_configuration_op(const BoardBootPlan& p, s
       return write(od::kTpdo1Communication, 2, 1, 1);
     case 21:
       return write(od::kProducerHeartbeat, 0, p.heartbeat_ms, 2);
+    case 22:
+      return write(od::kAliveStep, 0, p.alive_step, 1);
+    case 23:
+      return write(od::kSyncWindow, 0, p.sync_window_us, 4);
     default:
       return std::nullopt;
   }

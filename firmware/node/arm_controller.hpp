@@ -1,25 +1,20 @@
-// The arm-controller node application: the CANopen master of one arm's bus. Each control
-// period it
+// The arm-controller node application: the CANopen master of one arm's bus. Each period it
 //   1. sends SYNC (0x080) at the control rate (on_tick);
 //   2. collects the joint boards' feedback TPDOs of that period (on_frame);
-//   3. runs the control law on the joint state with the latest neighbour states
-//      (control_step, called by the composition once all feedback is in or at its deadline)
-//      and sends the shared command RPDO with the torques in per mille of each rated torque.
-// It also boots the joint boards as a CiA 302 NMT master (arm_boot.hpp: identity and rating
-// checks, the PDO configuration when its table says so, then NMT start) and walks their
-// CiA 402 power state machines up to operation enabled from the statuswords they report,
-// consumes their heartbeats, and watches for stale or missing feedback. On any joint fault
-// (EMCY, fault state in the statusword, lost heartbeat, an unexpected boot-up, a failed
-// boot) or stale feedback it commands zero torque and reports why (ArmFault); a fault is
-// latched until reset(). SYNC and the command PDO begin once every board has been started
-// (the bus is left to the boot's SDO transfers before); from then on they stop only as
-// 0x1029:01 says on a communication error (by default never, so a quick stop reaches the
-// healthy boards whatever happens to one of them). A period whose control step starts after
-// the next SYNC is due counts as a loop overrun. The law is an arm role (arm_role.hpp): any
-// of the thesis's roles in firmware/node/roles/. It is a CANopen device itself: its
-// dictionary (arm_controller_dictionary.hpp) answers SDO requests on 0x600 + its node-ID
-// (not while stopped), and each latched fault is an EMCY (arm_controller_emcy()) recorded in
-// 0x1003, with EMCY 0x0000 when reset() clears it and makes the controller operational.
+//   3. runs the law on the joint state with the latest neighbour states (control_step, called
+//      by the composition once all feedback is in or at its deadline) and sends the shared
+//      command RPDO with the torques in per mille of each rated torque.
+// It boots the boards as a CiA 302 NMT master (arm_boot.hpp: identity and rating checks, the
+// PDO configuration when its table says so, NMT start), walks their CiA 402 state machines
+// to operation enabled, consumes their heartbeats and watches their feedback and its bus
+// (stale feedback, arm_supervision.hpp). On any joint fault (EMCY, fault state, lost
+// heartbeat, unexpected boot-up, failed boot) or finding it commands zero torque and reports
+// why (ArmFault, latched until reset()). SYNC and commands begin once every board has been
+// started; from then on they stop only as 0x1029:01 says on a communication error (by
+// default never, so a quick stop reaches the healthy boards). A control step after the next
+// SYNC was due is an overrun. The law is an arm role (arm_role.hpp, firmware/node/roles/).
+// Its own dictionary (arm_controller_dictionary.hpp) answers SDO on 0x600 + its node-ID (not
+// while stopped); each latched fault is an EMCY recorded in 0x1003, EMCY 0x0000 on reset().
 #pragma once
 
 #include "firmware/math/types.hpp"
@@ -60,7 +55,8 @@ class ArmController {
         slots_(find_arm_controller_slots(od_)),
         boot_(boot_plans(c), static_cast<TimeNs>(c.sdo_timeout_ms) * 1'000'000,
               static_cast<TimeNs>(c.boot_time_ms) * 1'000'000),
-        joints_(c.counts_per_rev) {
+        joints_(c.counts_per_rev),
+        supervisor_(c.supervision, torque_limits_nm(c), increments_rad(c)) {
     for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
       consumer_.configure(
           k, (static_cast<std::uint32_t>(c.joint_nodes[k]) << 16U) | c.joint_heartbeat_timeout_ms);
@@ -80,6 +76,7 @@ class ArmController {
     now_ = now;
     boot_error_ = {};
     running_ = false;
+    supervisor_.reset();
     if (!od_.ok()) {  // a joint node-ID twice: no board is started
       latch(ArmFault::kBoardBoot);
     }
@@ -95,6 +92,7 @@ class ArmController {
     }
     consumer_.check(now);
     now_ = now;
+    supervise(supervisor_.on_bus(bus_.status()));
     if (od_.ok() && nmt_.state() != protocol::NmtState::kStopped) {
       boot_.tick(now, sender());
       take_boot_error();
@@ -115,7 +113,7 @@ class ArmController {
       if (running_ && nmt_.state() != protocol::NmtState::kStopped) {
         hal::Frame sync;
         sync.id = protocol::kCobSync;
-        send(sync);
+        sync_refused_ = !send(sync);
         ++counters_.syncs;
       }
       ++period_;
@@ -135,6 +133,7 @@ class ArmController {
     const protocol::CobId c = protocol::classify(f);
     const int k = joint_of(c.node);
     if (k < 0) {
+      supervisor_.on_foreign_frame(f.id);  // counted against a babbling node
       return;
     }
     // A board's process data and EMCY count once this controller has started it: before,
@@ -154,7 +153,8 @@ class ArmController {
         if (!started) {
           return;
         }
-        if (const auto fb = protocol::decode_feedback(f, c.node)) {
+        if (const auto fb = protocol::decode_feedback(f, c.node);
+            fb && !(checks_alive() && joints_.repeats(static_cast<std::size_t>(k), *fb))) {
           joints_.on_feedback(static_cast<std::size_t>(k), *fb, period_);
           const auto s = protocol::decode_state(fb->statusword);
           if (s == protocol::PowerState::kFault ||
@@ -191,6 +191,9 @@ class ArmController {
     if (now >= next_sync_) {
       ++counters_.overruns;
     }
+    if (running_) {
+      supervise(supervisor_.on_period(sync_refused_ || !feedback_complete()));
+    }
     if (!feedback_complete()) {
       ++counters_.stale_steps;
       if (all_enabled()) {
@@ -199,6 +202,9 @@ class ArmController {
     }
     publish_counters();
     Vec<double, N> tau = Vec<double, N>::Zero();
+    if (fault_ == ArmFault::kNone && all_enabled() && feedback_complete()) {
+      supervise(supervisor_.on_feedback(joint_angles(), joint_velocities(), joints_.counts(), now));
+    }
     const bool run = fault_ == ArmFault::kNone && all_enabled() && feedback_complete();
     if (run) {
       tau = role.step(JointSample<N>{now, joint_angles(), joint_velocities()});
@@ -210,6 +216,7 @@ class ArmController {
     if (running_ && nmt_.pdo_allowed()) {
       send_command(tau);
     }
+    supervisor_.on_command(tau);
     return tau;
   }
 
@@ -281,6 +288,12 @@ class ArmController {
     latch(ArmFault::kBoardBoot, e->node, static_cast<std::uint16_t>(e->code));
   }
 
+  void supervise(const SupervisionFinding& f) {
+    if (f.fault != ArmFault::kNone) {
+      latch(f.fault, f.joint > 0 ? config_.joint_nodes[f.joint - 1U] : std::uint8_t{0}, f.detail);
+    }
+  }
+
   int joint_of(std::uint8_t node) const {
     for (int k = 0; k < N; ++k) {
       if (config_.joint_nodes[static_cast<std::size_t>(k)] == node) {
@@ -317,13 +330,8 @@ class ArmController {
     }
   }
   void send_emcy(std::uint16_t code, std::uint8_t reg, const std::array<std::uint8_t, 5>& vendor) {
-    protocol::Emergency e;
-    e.node = config_.node_id;
-    e.code = code;
-    e.error_register = reg;
-    e.vendor = vendor;
     if (nmt_.emcy_allowed()) {
-      send(protocol::emcy_frame(e));
+      send(protocol::emcy_frame(protocol::Emergency{config_.node_id, code, reg, vendor}));
     }
   }
   void publish_counters() {
@@ -332,6 +340,7 @@ class ArmController {
     od_.publish(slots_.stale_steps, counters_.stale_steps);
   }
 
+  bool checks_alive() const { return config_.configure_boards && config_.board_alive_step > 0; }
   std::uint16_t controlword() const {
     return arm_controlword(fault_ != ArmFault::kNone, toggle_reset_, joints_.states());
   }
@@ -346,7 +355,9 @@ class ArmController {
           static_cast<std::int16_t>(t.value > lim ? lim : (t.value < -lim ? -lim : t.value));
     }
     toggle_reset_ = !toggle_reset_;  // a fault reset needs a rising edge: alternate 0 / 0x80
-    c.controlword = controlword();
+    // The alive counter in bits 12-15, one step per command (command_freshness.hpp).
+    alive_ = static_cast<std::uint8_t>((alive_ + 1U) & 0x0FU);
+    c.controlword = static_cast<std::uint16_t>(controlword() | (alive_ << kAliveShift));
     send(protocol::command_frame(command_cob_id(), c));
   }
 
@@ -376,9 +387,11 @@ class ArmController {
   TimeNs period_start_ = 0;
   std::uint32_t period_ = 0;
   bool toggle_reset_ = false;
+  std::uint8_t alive_ = 0;
   bool running_ = false;
-  TimeNs now_ = 0;  // of the last tick, for reset()  // every board has been started once: SYNC and
-                    // commands flow
+  TimeNs now_ = 0;  // of the last tick, for reset()
+  ArmSupervisor<N> supervisor_;
+  bool sync_refused_ = false;  // the last SYNC found every mailbox busy
 };
 
 }  // namespace antsm::node

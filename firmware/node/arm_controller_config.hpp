@@ -8,12 +8,14 @@
 #include "firmware/math/types.hpp"
 #include "firmware/node/arm_boot.hpp"
 #include "firmware/node/arm_controller_dictionary.hpp"
+#include "firmware/node/arm_supervision.hpp"
 #include "firmware/protocol/cob_id.hpp"
 
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 
 namespace antsm::node {
 
@@ -37,6 +39,12 @@ struct ArmControllerConfig {
   std::uint8_t board_rpdo_transmission = od::kTransmissionSynchronous;
   std::uint8_t board_watchdog_periods = 3;
   std::uint16_t board_heartbeat_ms = 100;
+  // Command integrity (firmware/node/command_freshness.hpp): each board accepts a command
+  // whose alive counter moved 1..board_alive_step (0x2127; 0 turns the counters off, the
+  // feedback's too) and that arrives within the SYNC period of its SYNC (0x1007) when
+  // board_command_window is set.
+  std::uint8_t board_alive_step = 2;
+  bool board_command_window = true;
   std::uint16_t sdo_timeout_ms = 50;  // a board's answer to each boot request
   std::uint32_t boot_time_ms = 5000;  // a board not heard by then is error B (0x1F89)
   // 0x1029:01, what the controller does on a communication error (a board's heartbeat lost
@@ -45,6 +53,8 @@ struct ArmControllerConfig {
   // (no command PDO: each board's own watchdog reacts; SYNC, heartbeat, SDO go on), 2
   // stopped (heartbeat only). reset() makes it operational again.
   std::uint8_t communication_error = od::kErrorNoStateChange;
+  // The plausibility, encoder and bus checks (arm_supervision.hpp).
+  ArmSupervisionConfig<N> supervision{};
 };
 
 struct ArmControllerCounters {
@@ -52,9 +62,27 @@ struct ArmControllerCounters {
   std::uint32_t control_steps = 0;
   std::uint32_t overruns = 0;
   std::uint32_t stale_steps = 0;
-  std::uint32_t rejected_frames = 0;  // feedback with a wrong DLC
+  std::uint32_t rejected_frames = 0;  // feedback with a wrong DLC or a repeated alive counter
   std::uint32_t tx_failures = 0;
 };
+
+// Each joint's torque limit 0x6072 x 0x6076 (N m) and increment (rad), for the supervision.
+template <int N>
+std::array<double, static_cast<std::size_t>(N)> torque_limits_nm(const ArmControllerConfig<N>& c) {
+  std::array<double, static_cast<std::size_t>(N)> l{};
+  for (std::size_t k = 0; k < l.size(); ++k) {
+    l[k] = c.rated_torque_nm[k] * c.max_torque_permille * 1e-3;
+  }
+  return l;
+}
+template <int N>
+std::array<double, static_cast<std::size_t>(N)> increments_rad(const ArmControllerConfig<N>& c) {
+  std::array<double, static_cast<std::size_t>(N)> r{};
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    r[k] = c.counts_per_rev[k] > 0.0 ? 2.0 * std::numbers::pi / c.counts_per_rev[k] : 0.0;
+  }
+  return r;
+}
 
 template <int N>
 ArmControllerTable arm_controller_table_of(const ArmControllerConfig<N>& c) {
@@ -89,6 +117,8 @@ std::array<BoardBootPlan, static_cast<std::size_t>(N)> boot_plans(const ArmContr
     p.period_us = static_cast<std::uint32_t>(c.period / 1000);
     p.heartbeat_ms = c.board_heartbeat_ms;
     p.watchdog_periods = c.board_watchdog_periods;
+    p.alive_step = c.board_alive_step;
+    p.sync_window_us = c.board_command_window ? p.period_us : 0;
   }
   return plans;
 }

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "firmware/node/arm_boot.hpp"
+#include "firmware/node/arm_fault.hpp"
 #include "firmware/node/firmware_version.hpp"
 #include "firmware/protocol/cob_id.hpp"
 #include "firmware/protocol/error_history.hpp"
@@ -226,7 +227,7 @@ constexpr void arm_controller_objects(const ArmControllerTable& v, std::uint8_t 
   arm_controller_identity_objects(v, row);
   row("NMT startup", acentry::kNmtStartup, kConst, acod::kNmtMaster);
   row("Boot time (ms)", acentry::kBootTime, kReadOnly, v.boot_time_ms);
-  row("Arm fault (0 none)", acentry::kArmFault, kReadOnly, 0, 7, 0);
+  row("Arm fault (0 none)", acentry::kArmFault, kReadOnly, 0, kLastArmFault, 0);
   row("Control steps", acentry::kControlSteps, kReadOnly, 0);
   row("Loop overruns", acentry::kOverruns, kReadOnly, 0);
   row("Stale-feedback steps", acentry::kStaleSteps, kReadOnly, 0);

@@ -1,7 +1,8 @@
 // Why an arm controller stopped its arm (ArmFault, latched until reset()), and how it says so
 // on the bus: the EMCY code and error-register bits of each fault (CiA 301 Table 21; 0xFF01
 // and 0xFF02 are device-specific: a joint board's own report; 0xFF03 a board that failed
-// its CiA 302 boot, with its node-ID and the CiA 302-2 error letter in the EMCY).
+// its CiA 302 boot, with its node-ID and the CiA 302-2 error letter in the EMCY; 0xFF04 a
+// babbling node, with the identifier).
 #pragma once
 
 #include "firmware/protocol/emcy.hpp"
@@ -21,7 +22,15 @@ enum class ArmFault : std::uint8_t {
   kStaleFeedback,     // a control step without every joint's feedback of this period
   kNonFiniteCommand,  // the role returned a non-finite torque
   kBoardBoot,         // a board failed its boot (boot_error(), 0x2006) or the set-up is bad
+  // arm_supervision.hpp:
+  kImplausiblePosition,  // outside the travel, or a step faster than the joint can move
+  kImplausibleVelocity,  // a reported velocity beyond the joint's speed
+  kFrozenEncoder,        // no increment under a large torque for the frozen time
+  kBusOff,               // this controller's CAN controller is bus-off
+  kBusErrorPassive,      // ... error passive
+  kBabblingNode,         // SYNC or feedback starved by frames of an unused identifier
 };
+inline constexpr std::uint8_t kLastArmFault = 14;
 
 struct ArmEmcy {
   std::uint16_t code = 0;
@@ -46,6 +55,18 @@ constexpr ArmEmcy arm_controller_emcy(ArmFault f) {
       return {protocol::emcy_code::kSoftwareError, kGeneric | kManufacturer};
     case ArmFault::kBoardBoot:
       return {0xFF03, kGeneric | kManufacturer};
+    case ArmFault::kImplausiblePosition:  // CiA 402: position sensor
+      return {0x7320, kGeneric | kManufacturer};
+    case ArmFault::kImplausibleVelocity:  // CiA 402: speed sensor
+      return {0x7310, kGeneric | kManufacturer};
+    case ArmFault::kFrozenEncoder:  // CiA 402: incremental sensor 1
+      return {0x7305, kGeneric | kManufacturer};
+    case ArmFault::kBusOff:  // sent once the controller is back on the bus
+      return {protocol::emcy_code::kRecoveredBusOff, kGeneric | kCommunication};
+    case ArmFault::kBusErrorPassive:
+      return {protocol::emcy_code::kCanErrorPassive, kGeneric | kCommunication};
+    case ArmFault::kBabblingNode:  // the identifier in the manufacturer bytes
+      return {0xFF04, kGeneric | kCommunication};
   }
   return {0xFF00, kGeneric};
 }

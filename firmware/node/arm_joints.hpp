@@ -6,6 +6,7 @@
 #pragma once
 
 #include "firmware/math/types.hpp"
+#include "firmware/node/command_freshness.hpp"
 #include "firmware/protocol/cia402_power.hpp"
 #include "firmware/protocol/joint_pdo.hpp"
 
@@ -29,6 +30,12 @@ class ArmJoints {
     joints_[k] = Joint{fb, period, true};
   }
   void forget(std::size_t k) { joints_[k] = Joint{}; }
+  // Whether `fb` repeats the alive counter of the board's last feedback (statusword bits
+  // 14-15, command_freshness.hpp): a stuck board or a replay, not a new sample.
+  bool repeats(std::size_t k, const protocol::JointFeedback& fb) const {
+    return joints_[k].valid &&
+           feedback_alive_step(joints_[k].feedback.statusword, fb.statusword) == 0;
+  }
   void forget_all() { joints_.fill(Joint{}); }
 
   // True once every joint has reported feedback in `period`.
@@ -51,6 +58,13 @@ class ArmJoints {
     return s;
   }
 
+  std::array<std::int32_t, kJoints> counts() const {
+    std::array<std::int32_t, kJoints> c{};
+    for (std::size_t k = 0; k < kJoints; ++k) {
+      c[k] = joints_[k].feedback.position_counts;
+    }
+    return c;
+  }
   // The joint state of the latest feedback (rad, rad/s).
   Vec<double, N> angles() const {
     Vec<double, N> q;

@@ -1,13 +1,12 @@
 // The joint-board node application (one per joint): a CANopen slave (NMT, heartbeat, SDO
-// over its dictionary joint_board_dictionary.hpp with the rules of joint_board_access.hpp,
-// EMCY with joint_board_errors.hpp) and a CiA 402 drive in cyclic synchronous torque mode
-// (velocity: joint_velocity.hpp). A plain object: the caller delivers frames, time and the
-// fast loop's samples; no thread, no socket, so it runs unchanged in the SIL, on vcan0 and
-// on the MCU. Its control period, watchdog, reactions and limits: firmware/node/README.md.
-// Parameters are read through typed keys into JointBoardParameters again whenever the
-// dictionary's revision moves; process data are published through slots found once.
+// over joint_board_dictionary.hpp with the rules of joint_board_access.hpp, EMCY with
+// joint_board_errors.hpp) and a CiA 402 drive in cyclic synchronous torque mode. A plain
+// object (the caller delivers frames, time, fast-loop samples), unchanged in the SIL, on vcan0
+// and on the MCU; its period, watchdog, reactions, limits: firmware/node/README.md. Parameters
+// are read again when the dictionary's revision moves; process data go through slots.
 #pragma once
 
+#include "firmware/node/command_freshness.hpp"
 #include "firmware/node/joint_board_access.hpp"
 #include "firmware/node/joint_board_dictionary.hpp"
 #include "firmware/node/joint_board_errors.hpp"
@@ -62,6 +61,7 @@ class JointBoard {
     heartbeat_.due(now);  // the boot-up message counts as the first heartbeat
     periods_without_command_ = 0;
     syncs_since_feedback_ = 0;
+    fresh_.restart();
     last_counts_valid_ = false;
     velocity_.reset();
     publish_statusword();
@@ -99,8 +99,7 @@ class JointBoard {
         send(*r);
       }
       refresh();
-      // A write may have lowered a limit (0x6072, 0x2123, 0x6076) under the torque applied
-      // now, e.g. the watchdog's brake: limits take effect at once, not at the next SYNC.
+      // A lowered limit (0x6072, 0x2123, 0x6076) acts at once, e.g. on the watchdog's brake.
       if (!power_.torque_enabled() && applied_nm_ != 0.0F && last_counts_valid_) {
         apply_torque(last_counts_, now);
       }
@@ -127,9 +126,8 @@ class JointBoard {
     } else if (power_.torque_enabled() && now - last_sync_ns_ > allowed) {
       watchdog_expired(now, protocol::emcy_code::kSyncLost);
     }
-    // Without SYNC the velocity is not sampled, so a viscous brake would act on a stale
-    // value (and keep pushing once the joint stops): whatever the state, a board that has
-    // seen no SYNC for the same time applies no torque.
+    // Without SYNC no velocity is sampled, and a brake would push on a stale one: whatever
+    // the state, a board without SYNC (or command) for as long applies no torque.
     if (applied_nm_ != 0.0F &&
         (now - last_command_ns_ > allowed || now - last_sync_ns_ > allowed)) {
       applied_nm_ = 0.0F;
@@ -196,8 +194,13 @@ class JointBoard {
                      now);
       return;
     }
-    ++counters_.commands;
     rejected_in_row_ = 0;
+    const bool late = params_.sync_window_ns > 0 && now - last_sync_ns_ > params_.sync_window_ns;
+    if (fresh_.judge(d.command.controlword, params_.alive_step, late) != CommandVerdict::kFresh) {
+      ++counters_.stale_commands;  // not applied, and the watchdog goes on counting
+      return;
+    }
+    ++counters_.commands;
     periods_without_command_ = 0;
     last_command_ns_ = now;
     od_.publish(pdo_.controlword, d.command.controlword);
@@ -229,16 +232,9 @@ class JointBoard {
     if (!power_.torque_enabled()) {
       last_command_ns_ = now;  // the time-based watchdog starts with operation enabled
     }
-    const TimeNs cycle_ns = params_.cycle_ns;
-    std::int32_t counts = 0;
-    if (velocity_.fast_loop_running(now, cycle_ns)) {
-      counts = velocity_.last_sample();
-    } else {
-      counts = io_.encoder_counts();
-      velocity_.from_sync(counts, last_counts_, last_counts_valid_, params_.counts_to_rad,
-                          params_.cycle_s);
-      velocity_.measure(io_);
-    }
+    const std::int32_t counts =
+        velocity_.at_sync(io_, now, params_.cycle_ns, last_counts_, last_counts_valid_,
+                          params_.counts_to_rad, params_.cycle_s);
     last_counts_ = counts;
     last_counts_valid_ = true;
     od_.publish(pdo_.position_actual, counts);
@@ -253,6 +249,8 @@ class JointBoard {
     publish_statusword();
     if (params_.tpdo_active && ++syncs_since_feedback_ >= params_.tpdo_every) {
       syncs_since_feedback_ = 0;
+      ++feedback_alive_;  // statusword bits 14-15 (command_freshness.hpp)
+      publish_statusword();
       hal::Frame fb =
           protocol::feedback_frame(nmt_.node_id(), {counts, v.value, od_.get(pdo_.statusword)});
       fb.id = params_.tpdo_cob_id;
@@ -342,7 +340,7 @@ class JointBoard {
   }
 
   void publish_statusword() {
-    publish_drive_state(od_, pdo_, power_, outside_limit_, error_register_);
+    publish_drive_state(od_, pdo_, power_, outside_limit_, error_register_, feedback_alive_);
   }
 
   void emergency(std::uint16_t code, std::uint8_t reg, TimeNs /*now*/) {
@@ -389,6 +387,8 @@ class JointBoard {
   std::uint32_t rejected_in_row_ = 0;
   std::uint32_t syncs_since_feedback_ = 0;
   JointVelocity velocity_{};
+  CommandFreshness fresh_{};
+  std::uint8_t feedback_alive_ = 0;
   float applied_nm_ = 0.0F;
   std::uint8_t error_register_ = 0;
   bool last_counts_valid_ = false;

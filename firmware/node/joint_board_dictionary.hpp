@@ -31,6 +31,7 @@ inline constexpr std::uint16_t kErrorRegister = 0x1001;
 inline constexpr std::uint16_t kPreDefinedErrors = 0x1003;  // sub 0 count, 1.. newest first
 inline constexpr std::uint16_t kCobIdSync = 0x1005;
 inline constexpr std::uint16_t kCyclePeriod = 0x1006;  // SYNC period, us
+inline constexpr std::uint16_t kSyncWindow = 0x1007;   // synchronous window length, us
 inline constexpr std::uint16_t kDeviceName = 0x1008;
 inline constexpr std::uint16_t kSoftwareVersion = 0x100A;
 inline constexpr std::uint16_t kCobIdEmcy = 0x1014;
@@ -71,6 +72,7 @@ inline constexpr std::uint16_t kBrakeTorqueCap = 0x2123;    // per mille
 inline constexpr std::uint16_t kCommandSlot = 0x2124;       // this joint's slot in the command PDO
 inline constexpr std::uint16_t kRejectLimit = 0x2125;       // rejected commands in a row: fault
 inline constexpr std::uint16_t kRejectedCommands = 0x2126;  // rejected commands since boot
+inline constexpr std::uint16_t kAliveStep = 0x2127;         // alive counter: largest step
 inline constexpr std::uint32_t kDeviceTypeServoDrive = 0x00020192;  // CiA 402, servo drive
 inline constexpr std::uint32_t kModeBitCst = 1U << 9U;  // 0x6502: cyclic synchronous torque
 // COB-ID bits (CiA 301 7.5.2.33/35): 31 the object does not exist / is not valid, 30 no
@@ -98,6 +100,7 @@ constexpr OdKey<std::uint32_t> error_history(std::uint8_t k) {
 }
 inline constexpr OdKey<std::uint32_t> kSyncCobId{od::kCobIdSync};
 inline constexpr OdKey<std::uint32_t> kCyclePeriod{od::kCyclePeriod};
+inline constexpr OdKey<std::uint32_t> kSyncWindow{od::kSyncWindow};
 inline constexpr OdTextKey kDeviceName{od::kDeviceName};
 inline constexpr OdTextKey kSoftwareVersion{od::kSoftwareVersion};
 inline constexpr OdKey<std::uint32_t> kEmcyCobId{od::kCobIdEmcy};
@@ -150,6 +153,7 @@ inline constexpr OdKey<std::uint16_t> kBrakeTorqueCap{od::kBrakeTorqueCap};
 inline constexpr OdKey<std::uint8_t> kCommandSlot{od::kCommandSlot};
 inline constexpr OdKey<std::uint8_t> kRejectLimit{od::kRejectLimit};
 inline constexpr OdKey<std::uint16_t> kRejectedCommands{od::kRejectedCommands};
+inline constexpr OdKey<std::uint8_t> kAliveStep{od::kAliveStep};
 }  // namespace entry
 
 // The command PDO's layout (joint_pdo.hpp): three INT16 torque slots, this board's mapped
@@ -231,6 +235,8 @@ constexpr void joint_board_communication_objects(const JointBoardDefaults& v, st
   row("Standard error field 4", entry::error_history(4), kReadOnly, 0);
   row("COB-ID SYNC", entry::kSyncCobId, kReadWrite, 0x80);
   row("Communication cycle period", entry::kCyclePeriod, kReadWrite, 100, 1'000'000, v.cycle_us);
+  // 0: no window; otherwise a command later than this after SYNC is not applied.
+  row("Synchronous window length", entry::kSyncWindow, kReadWrite, 0, 1'000'000, 0);
   row("Manufacturer device name", entry::kDeviceName, "antsm joint board");
   row("Manufacturer software version", entry::kSoftwareVersion, kFirmwareVersion);
   row("COB-ID EMCY", entry::kEmcyCobId, kReadWrite, 0x80 + node, kNodeRelative);
@@ -309,6 +315,8 @@ constexpr void joint_board_drive_objects(const JointBoardDefaults& v, Row&& row)
   row("Command slot", entry::kCommandSlot, kReadWrite, 0, 2, v.slot);
   row("Rejected commands before fault", entry::kRejectLimit, kReadWrite, 1, 255, v.reject_limit);
   row("Rejected commands", entry::kRejectedCommands, kReadOnly, 0);
+  // 0: no check (a master that does not count); n: the controlword's counter moves 1..n.
+  row("Command alive counter step", entry::kAliveStep, kReadWrite, 0, 15, 0);
 }
 
 template <typename Row>

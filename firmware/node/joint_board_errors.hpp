@@ -4,6 +4,7 @@
 // command slot in the first manufacturer byte.
 #pragma once
 
+#include "firmware/node/command_freshness.hpp"
 #include "firmware/node/joint_board_parameters.hpp"
 #include "firmware/node/joint_board_process_data.hpp"
 #include "firmware/protocol/cia402_power.hpp"
@@ -21,12 +22,15 @@ inline void record_error(JointBoardDictionary& od, const JointBoardProcessData& 
       static_cast<std::uint32_t>(code) | (static_cast<std::uint32_t>(slot) << 16U));
 }
 
-// The statusword 0x6041 (remote; internal limit while outside 0x607D) and the error register
-// 0x1001: in fault the fault's register, otherwise the generic bit while outside 0x607D.
+// The statusword 0x6041 (remote; internal limit while outside 0x607D; the feedback's alive
+// counter in bits 14-15, command_freshness.hpp) and the error register 0x1001: in fault the
+// fault's register, otherwise the generic bit while outside 0x607D.
 inline void publish_drive_state(JointBoardDictionary& od, const JointBoardProcessData& pdo,
                                 const protocol::PowerStateMachine& power, bool outside_limit,
-                                std::uint8_t fault_register) {
-  std::uint16_t info = protocol::statusword::kRemote;
+                                std::uint8_t fault_register, std::uint8_t feedback_alive) {
+  auto info = static_cast<std::uint16_t>(
+      protocol::statusword::kRemote |
+      (static_cast<unsigned>(feedback_alive & 0x3U) << kFeedbackAliveShift));
   if (outside_limit) {
     info |= protocol::statusword::kInternalLimit;
   }

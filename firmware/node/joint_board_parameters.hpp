@@ -48,6 +48,8 @@ struct JointBoardParameters {
   float velocity_filter_s = 0.0F;         // 0x2111 (0: no filter)
   std::uint8_t command_slot = 0;          // 0x2124
   std::uint8_t reject_limit = 1;          // 0x2125
+  std::uint8_t alive_step = 0;            // 0x2127 (0: no check)
+  TimeNs sync_window_ns = 0;              // 0x1007 (0: no window)
   bool complete = false;  // every object was there with its type (part of the self-test)
 };
 
@@ -95,6 +97,8 @@ inline JointBoardParameters read_joint_board_parameters(const JointBoardDictiona
   p.velocity_filter_s = static_cast<float>(get(entry::kVelocityFilter)) * 1e-6F;
   p.command_slot = get(entry::kCommandSlot);
   p.reject_limit = get(entry::kRejectLimit);
+  p.alive_step = get(entry::kAliveStep);
+  p.sync_window_ns = static_cast<TimeNs>(get(entry::kSyncWindow)) * 1000;
   p.complete = complete;
   return p;
 }

@@ -16,6 +16,7 @@ struct JointBoardCounters {
   std::uint32_t commands = 0;
   std::uint32_t rejected_commands = 0;  // wrong DLC or torque out of range (0x2126)
   std::uint32_t command_faults = 0;     // 0x2125 rejected commands in a row faulted the drive
+  std::uint32_t stale_commands = 0;     // repeated or skipped alive counter, past the window
   std::uint32_t watchdog_expiries = 0;
   std::uint32_t limit_events = 0;
   std::uint32_t tx_failures = 0;  // the bus refused a frame (mailboxes full, bus off)

@@ -42,6 +42,19 @@ class JointVelocity {
                     ? static_cast<float>(count_delta(counts, previous)) * counts_to_rad / cycle_s
                     : 0.0F;
   }
+  // The angle of a SYNC: the fast loop's latest sample while it runs, else a reading now
+  // (differenced against the previous SYNC's, `previous`); the velocity follows.
+  template <hal::JointIo Io>
+  std::int32_t at_sync(Io& io, TimeNs now, TimeNs cycle_ns, std::int32_t previous,
+                       bool previous_valid, float counts_to_rad, float cycle_s) {
+    if (fast_loop_running(now, cycle_ns)) {
+      return last_sample();
+    }
+    const std::int32_t counts = io.encoder_counts();
+    from_sync(counts, previous, previous_valid, counts_to_rad, cycle_s);
+    measure(io);
+    return counts;
+  }
   // A velocity sensor's value (non-finite reads 0).
   void measured(float v) { velocity_ = std::isfinite(v) ? v : 0.0F; }
   // The joint's own velocity, if it measures one and it is valid now.

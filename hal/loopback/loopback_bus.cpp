@@ -160,6 +160,9 @@ SendResult Port::send(const Frame& f) {
   if (f.dlc > 8 || f.id > (f.extended ? 0x1FFFFFFFU : 0x7FFU)) {
     return SendResult::kInvalid;
   }
+  if (status_.state == BusState::kBusOff) {
+    return SendResult::kBusOff;
+  }
   if (tx_.size() + (on_wire_ ? 1U : 0U) >= params_.tx_mailboxes) {
     ++status_.tx_rejected;
     return SendResult::kMailboxesFull;
@@ -176,6 +179,16 @@ bool Port::receive(Frame& out) {
   rx_head_ = (rx_head_ + 1) % rx_.size();
   --rx_count_;
   return true;
+}
+
+void Port::set_state(BusState s) {
+  status_.state = s;
+  constexpr std::uint8_t kPassive = 128;  // ISO 11898-1: error passive from 128, bus-off 256
+  status_.tx_errors =
+      s == BusState::kErrorActive ? 0 : (s == BusState::kErrorPassive ? kPassive : 255);
+  if (s == BusState::kBusOff) {
+    tx_.clear();  // a bus-off controller abandons what it had to send
+  }
 }
 
 bool Port::set_filters(std::span<const Filter> filters) {
@@ -212,7 +225,7 @@ Frame Port::start_best_pending() {
 }
 
 void Port::deliver(const Frame& f) {
-  if (!accepts(f)) {
+  if (!accepts(f) || status_.state == BusState::kBusOff) {
     return;
   }
   if (rx_count_ == rx_.size()) {

@@ -47,6 +47,11 @@ class Port final : public CanPort {
   bool receive(Frame& out) override;
   BusStatus status() const override { return status_; }
   bool set_filters(std::span<const Filter> filters) override;
+  // Fault confinement as the controller's error counters would set it (a disturbed
+  // transceiver: a test, or the SIL's fault injection). Bus-off sends nothing (kBusOff),
+  // receives nothing and abandons its pending frames until set back to error active, the
+  // end of its recovery; error passive goes on as before.
+  void set_state(BusState s);
 
   bool accepts(const Frame& f) const;
   bool pending() const { return !tx_.empty(); }

@@ -286,6 +286,10 @@ EdsDevice joint_board_device() {
       "0x608F keeps 0x607D within the travel (else 0x06040043). 0x6071's range is",
       "+-0x6072. A command beyond 0x6072 or not 8 bytes is not applied and counts in",
       "0x2126; 0x2125 of them in a row fault the drive (EMCY 0x8200, or 0x8210 for length).",
+      "Controlword bits 12-15: the master's alive counter. With 0x2127 = n > 0 a command",
+      "is applied only if it moved 1..n steps, with 0x1007 > 0 only within that many us",
+      "after SYNC; stale commands do not feed the watchdog. Statusword bits 14-15: the",
+      "feedback's counter, one step per TPDO.",
   };
   return d;
 }

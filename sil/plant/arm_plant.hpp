@@ -142,6 +142,8 @@ class ArmPlant {
   const JointVector& bristle_deflection() const { return z_; }
   const JointVector& applied_torque() const { return applied_; }
   const True& true_model() const { return truth_; }
+  const model::JointLimits<kDof>& limits() const { return limits_; }
+  const HardStopSpec& hard_stops() const { return stops_; }
   double time_s() const { return t_; }
   bool diverged() const { return diverged_; }
 

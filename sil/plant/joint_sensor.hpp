@@ -47,6 +47,10 @@ class JointSensor {
   }
 
   double resolution() const { return resolution_; }
+  // Joint k's noise standard deviation at its largest (in a burst), rad.
+  double largest_noise_std(int k) const {
+    return spec_.noise_std(k) * (spec_.burst_factor > 1.0 ? spec_.burst_factor : 1.0);
+  }
 
  private:
   SensorSpec<N> spec_;

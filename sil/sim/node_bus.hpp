@@ -28,6 +28,7 @@
 #include "firmware/node/joint_board.hpp"
 #include "hal/loopback/loopback_bus.hpp"
 #include "sil/common/hex.hpp"
+#include "sil/sim/node_bus_text.hpp"
 #include "sil/sim/sim_drive.hpp"
 
 #include <algorithm>
@@ -57,6 +58,7 @@ struct NodeBusConfig {
   TimeNs period = 1'000'000;                                          // SYNC period
   double bitrate_bps = 1'000'000.0;
   TimeNs output_timeout = kDefaultOutputTimeout;  // each drive's output stage
+  node::ArmSupervisionConfig<N> supervision{};    // the arm controller's checks
 };
 
 struct NodeBusStats {
@@ -70,42 +72,6 @@ struct NodeBusStats {
   std::uint32_t rejected_frames = 0;
   node::ArmFault fault = node::ArmFault::kNone;
 };
-
-inline const char* name_of(node::ArmFault f) {
-  switch (f) {
-    case node::ArmFault::kNone:
-      return "none";
-    case node::ArmFault::kJointEmergency:
-      return "joint emergency";
-    case node::ArmFault::kJointFaultState:
-      return "joint fault state";
-    case node::ArmFault::kHeartbeatLost:
-      return "heartbeat lost";
-    case node::ArmFault::kJointRebooted:
-      return "joint rebooted";
-    case node::ArmFault::kStaleFeedback:
-      return "stale feedback";
-    case node::ArmFault::kNonFiniteCommand:
-      return "non-finite command";
-    case node::ArmFault::kBoardBoot:
-      return "board boot failed";
-  }
-  return "unknown";
-}
-
-// A board's boot error in words, with its values ("" when there is none).
-inline std::string describe(const node::BootError& e) {
-  if (e.node == 0) {
-    return "";
-  }
-  const std::string s = "; board 0x" + hex_digits(e.node, 2) + ", CiA 302-2 error " +
-                        std::string(1, static_cast<char>(e.code)) + " at 0x" +
-                        hex_digits(e.index, 4) + ":" + hex_digits(e.sub, 2);
-  if (e.abort_code != 0) {
-    return s + ": SDO abort 0x" + hex_digits(e.abort_code, 8);
-  }
-  return s + ": read 0x" + hex_digits(e.read, 8) + ", expected 0x" + hex_digits(e.expected, 8);
-}
 
 template <int N>
 class NodeBus {
@@ -126,6 +92,7 @@ class NodeBus {
     // start from their factory set-up, with only their ratings and limits built in.
     ac.configure_boards = true;
     ac.board_rpdo_transmission = node::od::kTransmissionEventDriven;
+    ac.supervision = c.supervision;
     for (std::size_t k = 0; k < kJoints; ++k) {
       ac.joint_nodes[k] = static_cast<std::uint8_t>(kFirstJointNode + k);
       ac.rated_torque_nm[k] = c.rated_torque_nm[k];

@@ -21,12 +21,17 @@
 #include "sil/sim/arm_setup.hpp"
 #include "sil/sim/node_bus.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
 
 namespace antsm::sil {
+
+// A joint speed beyond any the bundled arms reach (the Omni's joints stay below 20 rad/s):
+// an angle step faster than this between two SYNCs is a sensor fault, not motion.
+inline constexpr double kPlausibleSpeed = 100.0;  // rad/s
 
 template <model::ArmModel A>
 class SimArm {
@@ -153,6 +158,32 @@ class SimArm {
     bus_->sample(to_ns(t_s), sensor.measure(plant_.q(), t_s), velocity_sensor_ ? &qd : nullptr);
   }
 
+  // The arm controller's checks for this plant: its travel where its hard stops act (with
+  // their spring's give at twice the torque limit, and 0.1 rad for the bounce), a speed no
+  // Omni or 2-link joint reaches (kPlausibleSpeed), a frozen encoder under 80 % of the
+  // torque limit for 200 ms; the position checks widened by the scenario's sensor noise.
+  static node::ArmSupervisionConfig<kDof> supervision_of(const Plant& p,
+                                                         const JointSensor<kDof>& sensor) {
+    node::ArmSupervisionConfig<kDof> s;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(kDof); ++k) {
+      s.noise_rad[k] = sensor.largest_noise_std(static_cast<int>(k));
+    }
+    if (p.hard_stops().enabled && p.hard_stops().stiffness > 0.0) {
+      double give = 0.0;
+      for (std::size_t k = 0; k < static_cast<std::size_t>(kDof); ++k) {
+        const int i = static_cast<int>(k);
+        s.position_min_rad[k] = p.limits().position_min(i);
+        s.position_max_rad[k] = p.limits().position_max(i);
+        give = std::max(give, 2.0 * p.limits().torque_max(i) / p.hard_stops().stiffness);
+      }
+      s.position_margin_rad = give + 0.1;
+    }
+    s.max_speed_rad_s = kPlausibleSpeed;
+    s.frozen_time = 200'000'000;
+    s.frozen_torque_fraction = 0.8;
+    return s;
+  }
+
   void make_bus(const Scenario& sc, const ArmSpec& arm, BusTap tap,
                 const std::vector<double>& rated_torque_nm) {
     NodeBusConfig<kDof> c;
@@ -164,6 +195,7 @@ class SimArm {
         arm.encoder_counts_per_rev > 0.0 ? arm.encoder_counts_per_rev : kIdealCountsPerRev;
     c.period = to_ns(sc.control_period_s);
     c.bitrate_bps = sc.bus_bitrate_bps;
+    c.supervision = supervision_of(plant_, sensor_);
     bus_ = std::make_unique<NodeBus<kDof>>(c);
     if (tap) {
       bus_->set_tap(std::move(tap));

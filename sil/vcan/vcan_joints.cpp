@@ -103,7 +103,8 @@ std::string report(const Measurements& m, const std::array<std::unique_ptr<Board
     o << "board" << k + 1 << ".commands = " << c.commands << "\n"
       << "board" << k + 1 << ".watchdog_expiries = " << c.watchdog_expiries << "\n"
       << "board" << k + 1 << ".tx_failures = " << c.tx_failures << "\n"
-      << "board" << k + 1 << ".rejected_commands = " << c.rejected_commands << "\n";
+      << "board" << k + 1 << ".rejected_commands = " << c.rejected_commands << "\n"
+      << "board" << k + 1 << ".stale_commands = " << c.stale_commands << "\n";
   }
   return o.str();
 }

@@ -13,6 +13,7 @@ add_executable(antsm_component_tests
   test_udp_link.cpp
   test_arm_bus.cpp
   test_board_crash.cpp
+  test_arm_faults.cpp
   test_arm_boot.cpp
   test_plant.cpp
   test_scenario.cpp

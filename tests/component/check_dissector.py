@@ -11,6 +11,9 @@ be the run's own (timeseries.csv):
     is the CSV's torque, at one command-to-row offset, to rounding;
   - after the enable sequence every statusword decodes to Operation enabled and every
     controlword to Enable operation;
+  - the alive counters (firmware/node/command_freshness.hpp) step by one from frame to
+    frame: the controlword's bits 12-15 modulo 16, each board's statusword bits 14-15
+    modulo 4;
   - the candump log has one line per pcap record with the same identifiers and data.
 Usage: check_dissector.py ANTSM LUA_SCRIPT"""
 import csv
@@ -69,6 +72,7 @@ def main():
         fields = ["frame.time_epoch", "can.id", "antsm.kind", "antsm.node", "antsm.position",
                   "antsm.velocity", "antsm.statusword", "antsm.state", "antsm.torque0",
                   "antsm.torque1", "antsm.torque2", "antsm.controlword", "antsm.command",
+                  "antsm.controlword.alive", "antsm.statusword.alive",
                   "_ws.malformed", "_ws.expert.message"]
         cmd = ["tshark", "-X", f"lua_script:{lua}", "-r", f"{tmp}/bus-F1.pcap", "-T", "fields",
                "-E", "separator=\t", "-E", "occurrence=f"]
@@ -145,6 +149,18 @@ def main():
     for ms, d in commands.items():
         if ms >= sync_offset and d["antsm.command"] != "Enable operation":
             fail(f"command at {ms} ms: controlword {d['antsm.controlword']} is {d['antsm.command']}")
+
+    def alive_steps(by_ms, field, modulo):
+        values = [int(by_ms[ms][field]) for ms in sorted(by_ms)]
+        return {(b - a) % modulo for a, b in zip(values, values[1:])}
+
+    if alive_steps(commands, "antsm.controlword.alive", 16) != {1}:
+        fail(f"command alive counter steps {alive_steps(commands, 'antsm.controlword.alive', 16)}, "
+             "expected 1 from each command to the next")
+    for node, by_ms in feedback.items():
+        if alive_steps(by_ms, "antsm.statusword.alive", 4) != {1}:
+            fail(f"node {node:#x}: feedback alive counter steps "
+                 f"{alive_steps(by_ms, 'antsm.statusword.alive', 4)}, expected 1")
 
     line = re.compile(r"^\((\d+)\.(\d{6})\) F1 ([0-9A-F]{3}|[0-9A-F]{8})#([0-9A-F]*|R)$")
     if len(log) != len(raw):

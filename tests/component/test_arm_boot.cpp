@@ -385,7 +385,9 @@ void expect_one_quick_stop(const std::vector<hal::Frame>& w, std::size_t from, s
   EXPECT_EQ(count_after(w, from, id), 1U);
   for (std::size_t i = from; i < w.size(); ++i) {
     if (w[i].id == id) {
-      EXPECT_EQ(protocol::get_le(w[i].data, 6, 2), protocol::controlword::kQuickStopCmd);
+      // Bits 12-15 are the alive counter (firmware/node/command_freshness.hpp).
+      EXPECT_EQ(protocol::get_le(w[i].data, 6, 2) & ~std::uint64_t{node::kAliveMask},
+                protocol::controlword::kQuickStopCmd);
       EXPECT_EQ(protocol::get_le(w[i].data, 0, 4), 0U);
       EXPECT_EQ(protocol::get_le(w[i].data, 4, 2), 0U);
     }

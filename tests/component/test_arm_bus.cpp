@@ -1,8 +1,6 @@
 // One arm's CAN bus end to end: an arm controller and three joint boards over the loopback
 // bus, at 1 kHz, with the nodes fed exactly as a composition feeds them.
-#include "firmware/node/arm_controller.hpp"
-#include "firmware/node/joint_board.hpp"
-#include "hal/loopback/loopback_bus.hpp"
+#include "tests/support/arm_bus_rig.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,13 +13,6 @@ namespace {
 
 using hal::loopback::Port;
 
-struct Joint {
-  std::int32_t counts = 0;
-  float torque = 0.0F;
-  std::int32_t encoder_counts() const { return counts; }
-  void apply_torque(float t) { torque = t; }
-};
-
 // A joint-space PD towards a fixed posture: enough to check what reaches the motors.
 struct HoldLaw {
   Vec3 target = Vec3(0.1, -0.2, 0.3);
@@ -31,72 +22,13 @@ struct HoldLaw {
 };
 
 constexpr TimeNs kMs = 1'000'000;
-// Boot (the CiA 302 identification and PDO configuration, about one SDO transfer per board
-// and period with this rig's three deliveries a period), NMT start and the enable sequence.
-constexpr int kEnablePeriods = 60;
+constexpr int kEnablePeriods = test::ArmBusRig::kEnablePeriods;
 
-class ArmBus : public ::testing::Test {
+// The rig (tests/support/arm_bus_rig.hpp) closing its loop with HoldLaw.
+class ArmBus : public ::testing::Test, public test::ArmBusRig {
  protected:
-  hal::loopback::Bus bus;
-  Port& master_port = bus.attach();
-  std::array<Port*, 3> ports{&bus.attach(), &bus.attach(), &bus.attach()};
-  std::array<Joint, 3> joints{};
-  std::array<std::unique_ptr<JointBoard<Port, Joint>>, 3> boards;
-  std::unique_ptr<ArmController<Port, 3>> arm;
   HoldLaw law;
-  std::array<bool, 3> alive{true, true, true};
-  TimeNs now = 0;
-
-  void SetUp() override {
-    ArmControllerConfig<3> c;
-    c.joint_nodes = {0x11, 0x12, 0x13};
-    c.rated_torque_nm = {0.30, 0.29, 0.20};
-    c.counts_per_rev = {15000, 15000, 15000};
-    arm = std::make_unique<ArmController<Port, 3>>(master_port, c);
-    for (std::size_t k = 0; k < 3; ++k) {
-      JointBoardDefaults d;
-      d.slot = static_cast<std::uint8_t>(k);
-      d.rated_torque_mnm = static_cast<std::uint32_t>(std::lround(c.rated_torque_nm[k] * 1e3));
-      boards[k] =
-          std::make_unique<JointBoard<Port, Joint>>(*ports[k], joints[k], c.joint_nodes[k], d);
-    }
-    arm->boot(0);
-    for (auto& b : boards) {
-      b->boot(0);
-    }
-  }
-
-  void deliver(TimeNs t) {
-    bus.advance(t);
-    hal::Frame f;
-    while (master_port.receive(f)) {
-      arm->on_frame(f, t);
-    }
-    for (std::size_t k = 0; k < 3; ++k) {
-      while (ports[k]->receive(f)) {
-        if (alive[k]) {
-          boards[k]->on_frame(f, t);
-        }
-      }
-    }
-  }
-
-  // One 1 ms period: SYNC at 0, the boards answer when it arrives (by 0.1 ms), their
-  // feedback is in by 0.5 ms, the control step runs at 0.5 ms, commands arrive by 0.8 ms.
-  Vec3 period() {
-    arm->on_tick(now);
-    for (std::size_t k = 0; k < 3; ++k) {
-      if (alive[k]) {
-        boards[k]->on_tick(now);
-      }
-    }
-    deliver(now + 100'000);
-    deliver(now + 500'000);
-    const Vec3 tau = arm->control_step(law, now + 500'000);
-    deliver(now + 800'000);
-    now += kMs;
-    return tau;
-  }
+  Vec3 period() { return ArmBusRig::period(law); }
 };
 
 TEST_F(ArmBus, StartsTheBoardsEnablesThemAndClosesTheLoop) {
@@ -244,6 +176,51 @@ TEST_F(ArmBus, ALostHeartbeatIsDetected) {
   arm->reset();
   period();
   EXPECT_NE(arm->fault(), ArmFault::kNone);
+}
+
+// A board that dies while another node replays its last feedback frame (a stuck gateway, a
+// babbling node, an attack): without the feedback's alive counter the arm would close its
+// loop on a frozen angle until the heartbeat timeout (250 ms); with it, the repeated counter
+// is not a new sample and the arm stops at the next period.
+TEST_F(ArmBus, AReplayedFeedbackFrameIsStaleFeedbackAtTheNextPeriod) {
+  for (int k = 0; k < kEnablePeriods; ++k) {
+    period();
+  }
+  ASSERT_TRUE(arm->all_enabled());
+  Port& replayer = bus.attach();  // now: its receive FIFO holds one period's frames
+  hal::Frame f;
+  hal::Frame last{};
+  bool have = false;
+  period();
+  while (replayer.receive(f)) {
+    if (f.id == 0x192) {
+      last = f;
+      have = true;
+    }
+  }
+  ASSERT_TRUE(have);
+  alive[1] = false;
+  int periods = 0;
+  while (arm->fault() == ArmFault::kNone && periods < 10) {
+    arm->on_tick(now);
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (alive[k]) {
+        boards[k]->on_tick(now);
+      }
+    }
+    deliver(now + 100'000);
+    ASSERT_EQ(replayer.send(last), hal::SendResult::kQueued);
+    deliver(now + 500'000);
+    arm->control_step(law, now + 500'000);
+    deliver(now + 800'000);
+    while (replayer.receive(f)) {
+    }
+    now += kMs;
+    ++periods;
+  }
+  EXPECT_EQ(arm->fault(), ArmFault::kStaleFeedback);
+  EXPECT_EQ(periods, 1);
+  EXPECT_GE(arm->counters().rejected_frames, 1U);
 }
 
 }  // namespace

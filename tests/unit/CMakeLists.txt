@@ -42,6 +42,8 @@ set(antsm_unit_sources
   test_agent_packet.cpp
   test_joint_board.cpp
   test_joint_board_limits.cpp
+  test_joint_board_integrity.cpp
+  test_arm_supervision.cpp
   test_joint_board_dictionary.cpp
   test_joint_board_parameters.cpp
   test_joint_board_standard_objects.cpp
