@@ -20,6 +20,8 @@ demo_packages=(
   libtomlplusplus-dev
   # run.mat, the MATLAB/Octave copy of each run (sil/report/mat_file.hpp).
   libmatio-dev
+  # The agent link's MAC and key generation on the host (hal/sodium, antsm keygen).
+  libsodium-dev
   python3 python3-matplotlib
 )
 

@@ -39,6 +39,7 @@ set(antsm_unit_sources
   test_sdo_server.cpp
   test_sdo_client.cpp
   test_object_dictionary.cpp
+  test_agent_mac.cpp
   test_agent_packet.cpp
   test_joint_board.cpp
   test_joint_board_dictionary.cpp
@@ -66,7 +67,7 @@ add_executable(antsm_unit_tests ${antsm_unit_sources})
 # Every unit test parses GoogleTest and Eigen; parsed once here (the sanitizer build's
 # largest part is these ~60 translation units).
 target_precompile_headers(antsm_unit_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>)
-target_link_libraries(antsm_unit_tests PRIVATE antsm::firmware antsm_test_support antsm_warnings
+target_link_libraries(antsm_unit_tests PRIVATE antsm::firmware antsm::hal_sodium antsm_test_support antsm_warnings
                       antsm_sanitizers)
 gtest_discover_tests(antsm_unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
 
