@@ -25,6 +25,7 @@ add_library(antsm_sil STATIC
   net/delay_model.cpp
   net/gilbert_elliott.cpp
   net/graph.cpp
+  net/link_keys.cpp
   report/atomic_file.cpp
   report/can_capture.cpp
   report/case_report.cpp
@@ -55,6 +56,7 @@ add_library(antsm_sil STATIC
   sim/run_size.cpp
   sim/simulation.cpp
   kinds/kind_table.cpp
+  kinds/link_auth.cpp
   kinds/consensus/consensus_columns.cpp
   kinds/consensus/consensus_kind.cpp
   kinds/consensus/consensus_run.cpp
@@ -80,7 +82,8 @@ add_library(antsm_sil STATIC
 )
 add_dependencies(antsm_sil antsm_revision)
 target_include_directories(antsm_sil PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(antsm_sil PUBLIC antsm::firmware antsm::hal antsm::hal_loopback tomlplusplus::tomlplusplus
+target_link_libraries(antsm_sil PUBLIC antsm::firmware antsm::hal antsm::hal_loopback antsm::hal_sodium
+                      tomlplusplus::tomlplusplus
                       Threads::Threads PRIVATE PkgConfig::MATIO antsm_warnings antsm_sanitizers)
 
 add_executable(antsm tool/antsm.cpp)

@@ -1,25 +1,32 @@
 // The agent-link packet family: what an arm controller tells another agent over the
 // inter-agent network (UDP on Linux, the SIL's network model in simulation), defined once and
-// versioned. One header, one body per message type (agent_messages.hpp), one CRC:
+// versioned. One header, one body per message type (agent_messages.hpp), one MAC tag:
 //
 //   offset  size  field
 //   0       2     magic "AN" (0x41 0x4E)
 //   2       1     version (kAgentPacketVersion; any other version is rejected)
 //   3       1     message type (AgentMessageType; unknown types are rejected)
 //   4       1     sender agent index
-//   5       1     reserved, 0
-//   6       2     total packet length in bytes, including the CRC (fixed per type)
-//   8       4     sequence number (wraps)
-//   12      8     sender time stamp, ns (int64)
-//   20      n     body of the type: float64 fields, int64 time stamps, uint8 flags (0 or 1)
-//   20+n    4     CRC-32 (IEEE 802.3, reflected, as zlib's crc32) of every byte before it
+//   5       1     receiver agent index (the far end of the directed link)
+//   6       2     total packet length in bytes, including the tag (fixed per type)
+//   8       4     session epoch of the sender (uint32; strictly larger after each restart)
+//   12      4     sequence number within the epoch (starts at 0)
+//   16      8     sender time stamp, ns (int64)
+//   24      n     body of the type: float64 fields, int64 time stamps, uint8 flags (0 or 1)
+//   24+n    16    tag: keyed BLAKE2b-128 (RFC 7693) of every byte before it, under the key of
+//                 the directed link sender -> receiver (agent_mac.hpp)
 // All multi-byte fields little-endian. The decoder checks, in this order, the size, magic,
-// version, type (known, then the one the receiver expects), reserved byte, length field, CRC,
-// and then every body field (finite numbers, flags 0 or 1) before it hands out anything.
-// Version 1 (one state layout with an optional force block) is gone: version 2 adds the type.
+// version, type (known, then the one the receiver expects), length field, key present, tag
+// (constant time), and then every body field (finite numbers, flags 0 or 1) before it hands
+// out anything; the inbox (agent_inbox.hpp) then checks sender, receiver, source address,
+// epoch, replay window, freshness and plausibility. Nothing in a packet is trusted before its
+// tag is. Version 2's CRC-32 is gone: any damage a CRC detects fails the 128-bit tag as well
+// (with probability 1 - 2^-128), so it would only cost time. Version 2 (no epoch, no receiver,
+// a CRC instead of a tag) is rejected as an unknown version.
 #pragma once
 
 #include "firmware/math/types.hpp"
+#include "firmware/protocol/agent_mac.hpp"
 
 #include <array>
 #include <bit>
@@ -32,9 +39,8 @@
 
 namespace antsm::protocol {
 
-inline constexpr std::uint8_t kAgentPacketVersion = 2;
-inline constexpr std::size_t kAgentHeaderBytes = 20;
-inline constexpr std::size_t kAgentCrcBytes = 4;
+inline constexpr std::uint8_t kAgentPacketVersion = 3;
+inline constexpr std::size_t kAgentHeaderBytes = 24;
 
 enum class AgentMessageType : std::uint8_t {
   kState = 1,         // chapters 4-5: a follower's or the leader's state
@@ -49,10 +55,14 @@ inline constexpr std::uint8_t kLastAgentMessageType = 6;
 struct AgentHeader {
   AgentMessageType type = AgentMessageType::kState;
   std::uint8_t sender = 0;
+  std::uint8_t receiver = 0;
+  std::uint32_t epoch = 0;
   std::uint32_t sequence = 0;
   TimeNs sent = 0;
 };
 
+// Why a packet was not accepted: the decoder reports kTooShort to kBadFlag and kNoKey, the
+// inbox the rest. Every rejection is counted by reason (InboxCounters::by_error).
 enum class PacketError : std::uint8_t {
   kNone,
   kTooShort,
@@ -60,63 +70,35 @@ enum class PacketError : std::uint8_t {
   kUnknownVersion,
   kUnknownType,
   kUnexpectedType,  // a valid type, but not the one this receiver takes
-  kReservedNotZero,
   kLengthMismatch,
-  kBadChecksum,
+  kBadTag,  // not made with this link's key: forged, damaged or another link's
   kNonFinite,
-  kBadFlag,      // a flag byte other than 0 or 1
-  kWrongSender,  // (receivers) not the agent this link belongs to
+  kBadFlag,        // a flag byte other than 0 or 1
+  kWrongSender,    // the sender field is not the agent this link's key belongs to
+  kWrongReceiver,  // made for another receiver
+  kWrongSource,    // (transports with addresses) not from the sender's configured address
+  kOldEpoch,       // from a session of the sender older than the one already heard
+  kReplayed,       // a sequence number already accepted in this epoch
+  kBehindWindow,   // older than the replay window
+  kNotFresh,       // sender time stamp older than the freshness bound
+  kFromFuture,     // sender time stamp ahead of the receiver's clock by more than the skew
+  kBeforeSession,  // sent before this receiver's session began (a capture from before)
+  kImplausible,    // decoded state outside the configured plausibility bounds
+  kNoKey,          // the link has no key: it accepts nothing
 };
-inline constexpr std::size_t kPacketErrorKinds = 12;
+inline constexpr std::size_t kPacketErrorKinds = 21;
 
-namespace detail {
-
-// CRC-32 (reflected polynomial 0xEDB88320) four bytes at a time ("slicing by 4"): table k
-// holds the remainder of a byte followed by k zero bytes, 4 KiB of flash in all. A packet's
-// CRC costs about three instructions a byte on the Cortex-M7 instead of some forty bit by bit.
-using Crc32Tables = std::array<std::array<std::uint32_t, 256>, 4>;
-
-constexpr Crc32Tables crc32_tables() {
-  Crc32Tables t{};
-  for (std::uint32_t b = 0; b < 256; ++b) {
-    std::uint32_t c = b;
-    for (int k = 0; k < 8; ++k) {
-      c = (c & 1U) != 0 ? (c >> 1U) ^ 0xEDB88320U : c >> 1U;
-    }
-    t[0][b] = c;
-  }
-  for (std::size_t k = 1; k < t.size(); ++k) {
-    for (std::uint32_t b = 0; b < 256; ++b) {
-      t[k][b] = (t[k - 1][b] >> 8U) ^ t[0][t[k - 1][b] & 0xFFU];
-    }
-  }
-  return t;
-}
-inline constexpr Crc32Tables kCrc32Tables = crc32_tables();
-
-}  // namespace detail
-
-constexpr std::uint32_t crc32(std::span<const std::uint8_t> bytes) {
-  const auto& t = detail::kCrc32Tables;
-  std::uint32_t c = 0xFFFFFFFFU;
-  std::size_t at = 0;
-  for (; at + 4 <= bytes.size(); at += 4) {
-    std::uint32_t word = 0;
-    if (!std::is_constant_evaluated() && std::endian::native == std::endian::little) {
-      std::memcpy(&word, bytes.subspan(at, sizeof word).data(), sizeof word);  // one load, not four
-    } else {
-      word = static_cast<std::uint32_t>(bytes[at]) |
-             (static_cast<std::uint32_t>(bytes[at + 1]) << 8U) |
-             (static_cast<std::uint32_t>(bytes[at + 2]) << 16U) |
-             (static_cast<std::uint32_t>(bytes[at + 3]) << 24U);
-    }
-    c ^= word;
-    c = t[3][c & 0xFFU] ^ t[2][(c >> 8U) & 0xFFU] ^ t[1][(c >> 16U) & 0xFFU] ^ t[0][c >> 24U];
-  }
-  for (; at < bytes.size(); ++at) {
-    c = t[0][(c ^ bytes[at]) & 0xFFU] ^ (c >> 8U);
-  }
-  return ~c;
+// Stable names for reports and logs (as in summary.json).
+constexpr const char* packet_error_name(PacketError e) {
+  constexpr std::array<const char*, kPacketErrorKinds> kNames = {
+      "none",         "too_short",       "bad_magic",       "unknown_version",
+      "unknown_type", "unexpected_type", "length_mismatch", "bad_tag",
+      "non_finite",   "bad_flag",        "wrong_sender",    "wrong_receiver",
+      "wrong_source", "old_epoch",       "replayed",        "behind_window",
+      "not_fresh",    "from_future",     "before_session",  "implausible",
+      "no_key"};
+  const auto k = static_cast<std::size_t>(e);
+  return k < kNames.size() ? kNames[k] : "unknown";
 }
 
 namespace detail {
@@ -232,14 +214,15 @@ concept AgentMessage = requires(M& m, const M& c, detail::Writer& w, detail::Rea
 };
 
 template <AgentMessage M>
-inline constexpr std::size_t kPacketBytes = kAgentHeaderBytes + M::kBodyBytes + kAgentCrcBytes;
+inline constexpr std::size_t kPacketBytes = kAgentHeaderBytes + M::kBodyBytes + kAgentTagBytes;
 
-// Encodes header h (its type is M's) and body m into out; returns the packet length, 0 if out
-// is too small.
+// Encodes header h (its type is M's) and body m into out and signs it with auth; returns the
+// packet length, 0 if out is too small or auth has no key.
 template <AgentMessage M>
-std::size_t encode_agent_message(const AgentHeader& h, const M& m, std::span<std::uint8_t> out) {
+std::size_t encode_agent_message(const AgentHeader& h, const M& m, const LinkAuth& auth,
+                                 std::span<std::uint8_t> out) {
   constexpr std::size_t kLength = kPacketBytes<M>;
-  if (out.size() < kLength) {
+  if (out.size() < kLength || !auth.keyed || auth.mac == nullptr) {
     return 0;
   }
   detail::Writer w(out);
@@ -248,22 +231,27 @@ std::size_t encode_agent_message(const AgentHeader& h, const M& m, std::span<std
   w.u(kAgentPacketVersion, 1);
   w.u(static_cast<std::uint8_t>(M::kType), 1);
   w.u(h.sender, 1);
-  w.u(0, 1);
+  w.u(h.receiver, 1);
   w.u(kLength, 2);
+  w.u(h.epoch, 4);
   w.u(h.sequence, 4);
   w.u(static_cast<std::uint64_t>(h.sent), 8);
   M::fields(m, w);
-  if (w.size() != kLength - kAgentCrcBytes) {  // a body whose kBodyBytes is wrong
+  if (w.size() != kLength - kAgentTagBytes) {  // a body whose kBodyBytes is wrong
     return 0;
   }
-  w.u(crc32(out.first(w.size())), 4);
+  AgentTag tag{};
+  auth.mac(auth.key, out.first(w.size()), tag);
+  for (const std::uint8_t b : tag) {
+    w.u(b, 1);
+  }
   return kLength;
 }
 
-// The header checks every packet passes whatever its type (size, magic, version, a known type,
-// reserved byte); on kNone h holds the header fields.
+// The header checks every packet passes whatever its type (size, magic, version, a known
+// type); on kNone h holds the header fields, not yet authenticated.
 inline PacketError peek_agent_header(std::span<const std::uint8_t> in, AgentHeader& h) {
-  if (in.size() < kAgentHeaderBytes + kAgentCrcBytes) {
+  if (in.size() < kAgentHeaderBytes + kAgentTagBytes) {
     return PacketError::kTooShort;
   }
   if (in[0] != 0x41 || in[1] != 0x4E) {
@@ -277,15 +265,19 @@ inline PacketError peek_agent_header(std::span<const std::uint8_t> in, AgentHead
   }
   h.type = static_cast<AgentMessageType>(in[3]);
   h.sender = in[4];
-  h.sequence = detail::le(in, 8, 4);
-  h.sent = static_cast<TimeNs>(static_cast<std::uint64_t>(detail::le(in, 12, 4)) |
-                               (static_cast<std::uint64_t>(detail::le(in, 16, 4)) << 32U));
+  h.receiver = in[5];
+  h.epoch = detail::le(in, 8, 4);
+  h.sequence = detail::le(in, 12, 4);
+  h.sent = static_cast<TimeNs>(static_cast<std::uint64_t>(detail::le(in, 16, 4)) |
+                               (static_cast<std::uint64_t>(detail::le(in, 20, 4)) << 32U));
   return PacketError::kNone;
 }
 
-// Decodes a packet of type M. On kNone, h and m hold the packet; otherwise m is untouched.
+// Decodes and authenticates a packet of type M under the link's auth. On kNone, h and m hold
+// the packet; otherwise m is untouched.
 template <AgentMessage M>
-PacketError decode_agent_message(std::span<const std::uint8_t> in, AgentHeader& h, M& m) {
+PacketError decode_agent_message(std::span<const std::uint8_t> in, const LinkAuth& auth,
+                                 AgentHeader& h, M& m) {
   AgentHeader head;
   if (const PacketError e = peek_agent_header(in, head); e != PacketError::kNone) {
     return e;
@@ -293,15 +285,18 @@ PacketError decode_agent_message(std::span<const std::uint8_t> in, AgentHeader& 
   if (head.type != M::kType) {
     return PacketError::kUnexpectedType;
   }
-  if (in[5] != 0) {
-    return PacketError::kReservedNotZero;
-  }
   constexpr std::size_t kLength = kPacketBytes<M>;
+  constexpr std::size_t kSigned = kLength - kAgentTagBytes;
   if (detail::le(in, 6, 2) != kLength || in.size() != kLength) {
     return PacketError::kLengthMismatch;
   }
-  if (crc32(in.first(kLength - kAgentCrcBytes)) != detail::le(in, kLength - kAgentCrcBytes, 4)) {
-    return PacketError::kBadChecksum;
+  if (!auth.keyed || auth.mac == nullptr) {
+    return PacketError::kNoKey;
+  }
+  AgentTag tag{};
+  auth.mac(auth.key, in.first(kSigned), tag);
+  if (!tags_equal(tag, in.subspan<kSigned, kAgentTagBytes>())) {
+    return PacketError::kBadTag;
   }
   M body{};
   detail::Reader r(in.subspan(kAgentHeaderBytes, M::kBodyBytes));
@@ -319,27 +314,5 @@ PacketError decode_agent_message(std::span<const std::uint8_t> in, AgentHeader& 
   m = body;
   return PacketError::kNone;
 }
-
-// Receiver-side ordering by sequence number: accepts a packet only if its number is newer
-// than the last accepted one (serial-number arithmetic, RFC 1982, so the 32-bit counter may
-// wrap).
-class SequenceFilter {
- public:
-  bool accept(std::uint32_t seq) {
-    if (started_ && static_cast<std::int32_t>(seq - last_) <= 0) {
-      ++dropped_;
-      return false;
-    }
-    started_ = true;
-    last_ = seq;
-    return true;
-  }
-  std::uint32_t dropped() const { return dropped_; }
-
- private:
-  std::uint32_t last_ = 0;
-  std::uint32_t dropped_ = 0;
-  bool started_ = false;
-};
 
 }  // namespace antsm::protocol

@@ -113,7 +113,12 @@ LinkSendResult Link::send(std::span<const std::uint8_t> bytes) {
 bool Link::receive(Datagram& out) {
   for (;;) {
     // MSG_TRUNC: the return value is the datagram's real length, so an oversize one is seen.
-    const ssize_t n = ::recv(fd_, out.bytes.data(), out.bytes.size(), MSG_DONTWAIT | MSG_TRUNC);
+    sockaddr_in from{};
+    socklen_t from_len = sizeof from;
+    // NOLINTNEXTLINE(cppcoreguidelines-pro-type-reinterpret-cast): recvfrom() takes a sockaddr
+    auto* from_address = reinterpret_cast<sockaddr*>(&from);
+    const ssize_t n = ::recvfrom(fd_, out.bytes.data(), out.bytes.size(), MSG_DONTWAIT | MSG_TRUNC,
+                                 from_address, &from_len);
     if (n < 0) {
       return false;  // EAGAIN: nothing there; other errors: nothing usable either
     }
@@ -123,9 +128,22 @@ bool Link::receive(Datagram& out) {
     }
     out.size = static_cast<std::size_t>(n);
     out.timestamp_ns = monotonic_ns();
+    // The source, kept for the inbox to check against the sender's configured address.
+    out.source = DatagramSource{};
+    if (from_len == sizeof from && from.sin_family == AF_INET) {
+      out.source = DatagramSource{ntohl(from.sin_addr.s_addr), ntohs(from.sin_port), true};
+    }
     ++counters_.received;
     return true;
   }
+}
+
+std::optional<DatagramSource> source_of(const Endpoint& e) {
+  sockaddr_in a{};
+  if (!to_sockaddr(e, a)) {
+    return std::nullopt;
+  }
+  return DatagramSource{ntohl(a.sin_addr.s_addr), e.port, true};
 }
 
 std::uint16_t Link::local_port() const {

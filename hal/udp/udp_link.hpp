@@ -4,13 +4,16 @@
 // Receive time stamps are CLOCK_MONOTONIC read when receive() takes the datagram (the clock
 // of the Linux HAL; the agents' packets carry their own sender stamps). A datagram longer than
 // kMaxDatagramBytes is rejected before any system call; EAGAIN/ENOBUFS are kQueueFull and counted;
-// a truncated reception is dropped and counted, never handed out.
+// a truncated reception is dropped and counted, never handed out. Every datagram handed out
+// carries its source address (Datagram::source) so that the receiving inbox can bind each
+// sender to its configured endpoint (protocol::InboxPolicy::source, from source_of()).
 #pragma once
 
 #include "hal/agent_link.hpp"
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +45,9 @@ struct OpenResult {
 };
 
 [[nodiscard]] OpenResult open_link(const LinkOptions& options);
+
+// The DatagramSource a datagram from e carries; nullopt if e's address is not dotted IPv4.
+[[nodiscard]] std::optional<DatagramSource> source_of(const Endpoint& e);
 
 class Link final : public AgentLinkPort {
   struct Key {

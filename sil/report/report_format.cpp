@@ -108,6 +108,44 @@ std::string thesis_reference_section(const Scenario& sc, const RunResult& r) {
   return m.str();
 }
 
+namespace report_format_links {
+
+// Why packets were rejected and when a sender went silent (the authenticated link), one line
+// per link that has either; nothing when every link was healthy.
+void write_link_security(std::ostream& m, const RunResult& r) {
+  for (const auto& l : r.links) {
+    std::string reasons;
+    for (std::size_t k = 1; k < l.rejected_by.size(); ++k) {
+      if (l.rejected_by[k] > 0) {
+        reasons += (reasons.empty() ? "" : ", ") +
+                   std::string(protocol::packet_error_name(static_cast<protocol::PacketError>(k))) +
+                   " " + std::to_string(l.rejected_by[k]);
+      }
+    }
+    if (!reasons.empty()) {
+      m << "\n- " << l.from << " -> " << l.to << ": rejected " << reasons;
+    }
+    for (const SilenceSpan& s : l.silences) {
+      m << "\n- " << l.from << " -> " << l.to << ": " << l.from << " silent from "
+        << fixed(s.silent_s, 3) << " s ("
+        << (l.silence_drop ? "the law dropped its term" : "the law held its last state") << "), "
+        << (s.heard_s >= 0.0 ? "heard again at " + fixed(s.heard_s, 3) + " s"
+                             : std::string("not heard again"));
+    }
+  }
+  bool any = false;
+  for (const auto& l : r.links) {
+    any = any || !l.silences.empty() || l.rejected > 0;
+  }
+  if (any) {
+    m << "\n";
+  }
+}
+
+}  // namespace report_format_links
+
+using report_format_links::write_link_security;
+
 void write_network_table(std::ostream& m, const RunResult& r) {
   m << "| link | weight | sent | loss rate | mean burst | delay min / mean / max (ms) | max "
        "equivalent delay (ms) | out of order | rejected |\n"
@@ -119,6 +157,7 @@ void write_network_table(std::ostream& m, const RunResult& r) {
       << " / " << fixed(1e3 * l.stats.delay_max_s, 2) << " | " << fixed(1e3 * l.max_age_s, 1)
       << " | " << l.stale << " | " << l.rejected << " |\n";
   }
+  write_link_security(m, r);
 }
 
 void write_bus_section(std::ostream& m, const RunResult& r) {

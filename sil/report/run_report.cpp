@@ -162,6 +162,38 @@ toml::table agent_table(const AgentResult& a) {
 
 }  // namespace
 
+namespace run_report_links {
+
+// Every rejection reason of the link's inbox with its count, zeros left out.
+toml::table rejected_by_table(const LinkResult& l) {
+  toml::table t;
+  for (std::size_t k = 1; k < l.rejected_by.size(); ++k) {
+    if (l.rejected_by[k] > 0) {
+      t.insert(protocol::packet_error_name(static_cast<protocol::PacketError>(k)),
+               static_cast<std::int64_t>(l.rejected_by[k]));
+    }
+  }
+  return t;
+}
+
+// [{silent_s, heard_s}]: heard_s absent when the sender was not heard again.
+toml::array silences_array(const LinkResult& l) {
+  toml::array a;
+  for (const SilenceSpan& s : l.silences) {
+    toml::table t{{"silent_s", s.silent_s}};
+    if (s.heard_s >= 0.0) {
+      t.insert("heard_s", s.heard_s);
+    }
+    a.push_back(t);
+  }
+  return a;
+}
+
+}  // namespace run_report_links
+
+using run_report_links::rejected_by_table;
+using run_report_links::silences_array;
+
 std::string summary_json(const Scenario& sc, const RunResult& r) {
   toml::table root;
   root.insert("scenario", toml::table{{"name", sc.name},
@@ -202,21 +234,24 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
   root.insert("agents", agents);
   toml::table links;
   for (const auto& l : r.links) {
-    links.insert(l.from + "_to_" + l.to,
-                 toml::table{{"weight", l.weight},
-                             {"sent", static_cast<std::int64_t>(l.stats.sent)},
-                             {"lost", static_cast<std::int64_t>(l.stats.lost)},
-                             {"overflowed", static_cast<std::int64_t>(l.stats.overflowed)},
-                             {"rejected", static_cast<std::int64_t>(l.rejected)},
-                             {"loss_rate", l.stats.loss_rate()},
-                             {"bursts", static_cast<std::int64_t>(l.stats.bursts)},
-                             {"mean_burst", l.stats.mean_burst()},
-                             {"longest_burst", static_cast<std::int64_t>(l.stats.longest_burst)},
-                             {"delay_min_s", l.stats.delay_min_s},
-                             {"delay_mean_s", l.stats.mean_delay_s()},
-                             {"delay_max_s", l.stats.delay_max_s},
-                             {"stale_arrivals", static_cast<std::int64_t>(l.stale)},
-                             {"max_equivalent_delay_s", l.max_age_s}});
+    toml::table link{{"weight", l.weight},
+                     {"sent", static_cast<std::int64_t>(l.stats.sent)},
+                     {"lost", static_cast<std::int64_t>(l.stats.lost)},
+                     {"overflowed", static_cast<std::int64_t>(l.stats.overflowed)},
+                     {"rejected", static_cast<std::int64_t>(l.rejected)},
+                     {"loss_rate", l.stats.loss_rate()},
+                     {"bursts", static_cast<std::int64_t>(l.stats.bursts)},
+                     {"mean_burst", l.stats.mean_burst()},
+                     {"longest_burst", static_cast<std::int64_t>(l.stats.longest_burst)},
+                     {"delay_min_s", l.stats.delay_min_s},
+                     {"delay_mean_s", l.stats.mean_delay_s()},
+                     {"delay_max_s", l.stats.delay_max_s},
+                     {"stale_arrivals", static_cast<std::int64_t>(l.stale)},
+                     {"max_equivalent_delay_s", l.max_age_s}};
+    link.insert("rejected_by", rejected_by_table(l));
+    link.insert("silence_reaction", l.silence_drop ? "drop" : "hold");
+    link.insert("silences", silences_array(l));
+    links.insert(l.from + "_to_" + l.to, link);
   }
   root.insert("links", links);
   toml::array refs;

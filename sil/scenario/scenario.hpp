@@ -96,12 +96,24 @@ inline std::vector<double> drive_torque_limits(const ArmSpec& a) {
   return out;
 }
 
+// [network.auth] (sil/net/README.md "Authenticated link"): the agent link's keys and checks.
+struct AuthSpec {
+  std::string key_file;            // empty: keys derived from the seed (reproducible runs)
+  double max_age_s = -1.0;         // < 0: the link's largest delay + max(0.1 s, 10 periods)
+  double max_lead_s = 0.05;        // the clocks' largest skew
+  double silence_timeout_s = 1.0;  // 0: a silent neighbour is never declared silent
+  bool silence_drop = false;       // silence = "drop" (true) or "hold"
+  double position_bound_m = 10.0, velocity_bound = 100.0, acceleration_bound = 1e4,
+         force_bound = 1e4;  // plausibility, per component (m, m/s, m/s^2, N)
+};
+
 struct NetworkSpec {
   std::vector<std::vector<double>> adjacency;
   std::vector<double> leader_weights;
   double packet_period_s = 1e-3;
   DelaySpec delay{};
   GilbertElliottSpec loss = GilbertElliottSpec::none();
+  AuthSpec auth{};
 };
 
 enum class ControllerKind : std::uint8_t { kJointPd, kConsensusPd, kNtsm, kAdaptiveNtsm };

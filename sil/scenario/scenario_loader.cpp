@@ -3,6 +3,7 @@
 #include "firmware/model/two_link_planar.hpp"
 #include "sil/common/data_file.hpp"
 #include "sil/net/graph.hpp"
+#include "sil/net/link_keys.hpp"
 #include "sil/scenario/loader_parts.hpp"
 #include "sil/scenario/scenario.hpp"
 #include "sil/scenario/toml_reader.hpp"
@@ -168,6 +169,33 @@ GilbertElliottSpec read_loss(TableReader l, const std::string& file) {
   return loss;
 }
 
+AuthSpec read_auth(TableReader a, const std::string& file) {
+  AuthSpec s;
+  s.key_file = a.string_or("key_file", "");
+  if (!s.key_file.empty() && std::filesystem::path(s.key_file).is_relative()) {
+    s.key_file = (std::filesystem::path(file).parent_path() / s.key_file).string();
+  }
+  if (!s.key_file.empty()) {  // refused now (mode, format), not in the middle of a run
+    try {
+      (void)read_key_file(s.key_file);
+    } catch (const KeyFileError& e) {
+      throw ScenarioError(file + ": network.auth.key_file: " + e.what());
+    }
+  }
+  s.max_age_s = a.number_or("max_age_s", -1.0, Range{-1.0, 3600.0, "s"});
+  s.max_lead_s = a.number_or("max_lead_s", s.max_lead_s, Range{0.0, 3600.0, "s"});
+  s.silence_timeout_s =
+      a.number_or("silence_timeout_s", s.silence_timeout_s, Range{0.0, 3600.0, "s"});
+  s.silence_drop = a.choice_or("silence", "hold", {"hold", "drop"}) == "drop";
+  s.position_bound_m = a.number_or("position_bound_m", s.position_bound_m, Range{0.0, 1e6, "m"});
+  s.velocity_bound = a.number_or("velocity_bound", s.velocity_bound, Range{0.0, 1e6, "m/s"});
+  s.acceleration_bound =
+      a.number_or("acceleration_bound", s.acceleration_bound, Range{0.0, 1e9, "m/s^2"});
+  s.force_bound = a.number_or("force_bound", s.force_bound, Range{0.0, 1e9, "N"});
+  a.finish();
+  return s;
+}
+
 // A teleoperation run has the fixed master-slave pair, no graph: adjacency and leader weights
 // are then optional (and rejected by check_teleop if given).
 NetworkSpec read_network(TableReader r, const std::string& file, bool teleop) {
@@ -184,6 +212,9 @@ NetworkSpec read_network(TableReader r, const std::string& file, bool teleop) {
   }
   if (auto l = r.optional_table("loss")) {
     net.loss = read_loss(*l, file);
+  }
+  if (auto a = r.optional_table("auth")) {
+    net.auth = read_auth(*a, file);
   }
   r.finish();
   return net;

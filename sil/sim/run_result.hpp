@@ -3,13 +3,16 @@
 // Fig. 6.7 for a teleoperation run, §7.3's for an SMMS run).
 #pragma once
 
+#include "firmware/protocol/agent_inbox.hpp"
 #include "sil/kinds/consensus/consensus_result.hpp"
 #include "sil/kinds/smms/smms_result.hpp"
 #include "sil/kinds/teleop/teleop_result.hpp"
 #include "sil/net/channel.hpp"
+#include "sil/net/silence_log.hpp"
 #include "sil/report/metrics.hpp"
 #include "sil/sim/node_bus.hpp"
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -62,13 +65,16 @@ struct LinkResult {
   ChannelStats stats;
   std::uint64_t stale = 0;     // out-of-order arrivals ignored by the receiver
   std::uint64_t rejected = 0;  // packets the receiver's inbox refused
-  double max_age_s = 0.0;      // largest equivalent delay (3.34) seen by the controller
+  std::array<std::uint64_t, protocol::kPacketErrorKinds> rejected_by{};  // by PacketError
+  double max_age_s = 0.0;             // largest equivalent delay (3.34) seen by the controller
+  std::vector<SilenceSpan> silences;  // the sender silent (timeout) and heard again
+  bool silence_drop = false;          // the reaction: drop the term (true) or hold
 };
 
 // A link's figures: what its channel did and what the receiving inbox made of it.
 template <typename Inbox>
 LinkResult link_result(std::string from, std::string to, double weight, const ChannelStats& stats,
-                       const Inbox& inbox, double max_age_s) {
+                       const Inbox& inbox, double max_age_s, const SilenceLog& silence) {
   LinkResult l;
   l.from = std::move(from);
   l.to = std::move(to);
@@ -76,7 +82,12 @@ LinkResult link_result(std::string from, std::string to, double weight, const Ch
   l.stats = stats;
   l.stale = inbox.counters().stale;
   l.rejected = inbox.counters().rejected;
+  for (std::size_t k = 0; k < l.rejected_by.size(); ++k) {
+    l.rejected_by[k] = inbox.counters().by_error[k];
+  }
   l.max_age_s = max_age_s;
+  l.silences = silence.spans();
+  l.silence_drop = inbox.policy().silence == protocol::SilenceReaction::kDrop;
   return l;
 }
 

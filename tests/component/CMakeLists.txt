@@ -10,6 +10,8 @@ add_executable(antsm_component_tests
   test_loopback_bus.cpp
   test_can_capture.cpp
   test_agent_wire.cpp
+  test_link_keys.cpp
+  test_link_silence.cpp
   test_udp_link.cpp
   test_arm_bus.cpp
   test_arm_boot.cpp

@@ -1,8 +1,10 @@
 // The UDP agent link on this host's loopback interface: agent packets arrive byte for byte,
-// nothing blocks, oversize datagrams are refused on both ends, and bad endpoints give errors
-// that name them.
+// nothing blocks, oversize datagrams are refused on both ends, bad endpoints give errors that
+// name them, and a valid packet re-sent from another source address is rejected.
+#include "firmware/protocol/agent_inbox.hpp"
 #include "firmware/protocol/agent_messages.hpp"
 #include "firmware/protocol/agent_packet.hpp"
+#include "hal/sodium/sodium_mac.hpp"
 #include "hal/udp/udp_link.hpp"
 
 #include <gtest/gtest.h>
@@ -42,6 +44,12 @@ LinkOptions bound_to(const std::string& address, std::uint16_t port) {
   return o;
 }
 
+protocol::LinkAuth test_auth() {
+  protocol::LinkKey k{};
+  k.fill(0x3C);
+  return hal::sodium::link_auth(k);
+}
+
 bool receive_within(Link& l, Datagram& d) {
   for (int k = 0; k < 200; ++k) {
     if (l.receive(d)) {
@@ -62,8 +70,10 @@ TEST(UdpLink, AgentPacketArrivesByteForByte) {
   protocol::StateMessage m;
   m.state.energy_index = 0.25;
   std::array<std::uint8_t, protocol::kAgentPacketMaxBytes> buf{};
+  ASSERT_TRUE(hal::sodium::initialise());
   const std::size_t n = protocol::encode_agent_message(
-      protocol::AgentHeader{protocol::AgentMessageType::kState, 3, 41, 123'456'789}, m, buf);
+      protocol::AgentHeader{protocol::AgentMessageType::kState, 3, 0, 1, 41, 123'456'789}, m,
+      test_auth(), buf);
   ASSERT_EQ(tx->send(std::span<const std::uint8_t>(buf.data(), n)), LinkSendResult::kQueued);
   ASSERT_TRUE(receive_within(*rx, d));
   ASSERT_EQ(d.size, n);
@@ -72,9 +82,12 @@ TEST(UdpLink, AgentPacketArrivesByteForByte) {
   EXPECT_GT(d.timestamp_ns, 0);
   protocol::AgentHeader h;
   protocol::StateMessage got;
-  EXPECT_EQ(
-      protocol::decode_agent_message(std::span<const std::uint8_t>(d.bytes.data(), d.size), h, got),
-      protocol::PacketError::kNone);
+  EXPECT_EQ(protocol::decode_agent_message(std::span<const std::uint8_t>(d.bytes.data(), d.size),
+                                           test_auth(), h, got),
+            protocol::PacketError::kNone);
+  EXPECT_TRUE(d.source.known);
+  EXPECT_EQ(d.source.ipv4, 0x7F000001U);
+  EXPECT_EQ(d.source.port, tx->local_port());
   EXPECT_EQ(h.sequence, 41U);
   EXPECT_EQ(got.state.energy_index, 0.25);
   EXPECT_EQ(rx->counters().received, 1U);
@@ -103,6 +116,39 @@ TEST(UdpLink, OversizeDatagramsAreRefusedAndDroppedNeverTruncated) {
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   EXPECT_FALSE(rx->receive(d));
   EXPECT_EQ(rx->counters().truncated, 1U);
+}
+
+// The sender is bound to its key and to its configured address: the same authentic bytes,
+// captured and re-sent by another process (another source port), are rejected.
+TEST(UdpLink, AForgedDatagramFromAnotherSourceAddressIsRejected) {
+  ASSERT_TRUE(hal::sodium::initialise());
+  auto rx = open_or_fail(bound_to("127.0.0.1", 0));
+  ASSERT_NE(rx, nullptr);
+  auto sender = open_or_fail(sending_to(rx->local_port()));
+  auto attacker = open_or_fail(sending_to(rx->local_port()));
+  ASSERT_NE(sender, nullptr);
+  ASSERT_NE(attacker, nullptr);
+  protocol::InboxPolicy policy;
+  policy.auth = test_auth();
+  policy.receiver = 0;
+  const auto from = source_of(Endpoint{"127.0.0.1", sender->local_port()});
+  ASSERT_TRUE(from.has_value());
+  policy.source = *from;
+  protocol::AgentInbox<protocol::StateMessage> inbox(3, policy);
+  protocol::AgentOutbox out(3);
+  std::array<std::uint8_t, protocol::kAgentPacketMaxBytes> buf{};
+  const std::size_t n =
+      out.encode(1'000, protocol::StateMessage{}, protocol::OutLink{0, test_auth()}, buf);
+  const std::span<const std::uint8_t> bytes(buf.data(), n);
+  ASSERT_EQ(attacker->send(bytes), LinkSendResult::kQueued);  // first: the copy
+  Datagram d;
+  ASSERT_TRUE(receive_within(*rx, d));
+  EXPECT_EQ(inbox.accept(d, 2'000), protocol::InboxResult::kRejected);
+  EXPECT_EQ(
+      inbox.counters().by_error[static_cast<std::size_t>(protocol::PacketError::kWrongSource)], 1U);
+  ASSERT_EQ(sender->send(bytes), LinkSendResult::kQueued);
+  ASSERT_TRUE(receive_within(*rx, d));
+  EXPECT_EQ(inbox.accept(d, 2'000), protocol::InboxResult::kAccepted);
 }
 
 TEST(UdpLink, BadEndpointsAreClearErrors) {

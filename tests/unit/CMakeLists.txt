@@ -39,6 +39,7 @@ set(antsm_unit_sources
   test_sdo_server.cpp
   test_sdo_client.cpp
   test_object_dictionary.cpp
+  test_agent_auth.cpp
   test_agent_mac.cpp
   test_agent_packet.cpp
   test_joint_board.cpp

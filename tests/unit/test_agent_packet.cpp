@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <vector>
 
@@ -36,56 +37,73 @@ control::smms::TaskMotion sample_motion(double scale) {
   return m;
 }
 
+LinkAuth test_auth(std::uint8_t fill = 0x5A) {
+  LinkAuth a;
+  a.key.fill(fill);
+  a.keyed = true;
+  return a;
+}
+
 template <typename M>
 std::vector<std::uint8_t> encoded(const M& m, std::uint8_t sender = 3, TimeNs sent = 1000,
-                                  std::uint32_t seq = 0xFFFFFFF0U) {
+                                  std::uint32_t seq = 0xFFFFFFF0U, std::uint8_t receiver = 0,
+                                  std::uint32_t epoch = 7) {
   std::vector<std::uint8_t> b(kAgentPacketMaxBytes);
-  const std::size_t n = encode_agent_message(AgentHeader{M::kType, sender, seq, sent}, m, b);
+  const AgentHeader h{M::kType, sender, receiver, epoch, seq, sent};
+  const std::size_t n = encode_agent_message(h, m, test_auth(), b);
   b.resize(n);
   return b;
 }
 
 template <typename M>
-PacketError decode(const std::vector<std::uint8_t>& b, M& out) {
+PacketError decode(const std::vector<std::uint8_t>& b, M& out, const LinkAuth& auth = test_auth()) {
   AgentHeader h;
-  return decode_agent_message(std::span<const std::uint8_t>(b.data(), b.size()), h, out);
+  return decode_agent_message(std::span<const std::uint8_t>(b.data(), b.size()), auth, h, out);
 }
 
-TEST(AgentPacket, Crc32MatchesTheIeeeCheckValue) {
-  // The standard check value of CRC-32/ISO-HDLC for "123456789".
-  const std::array<std::uint8_t, 9> s{'1', '2', '3', '4', '5', '6', '7', '8', '9'};
-  EXPECT_EQ(crc32(s), 0xCBF43926U);
+// Re-signs b after an edit, as a key holder could: the decoder's later checks see the edit.
+void resign(std::vector<std::uint8_t>& b) {
+  AgentTag tag{};
+  portable_mac(test_auth().key, std::span<const std::uint8_t>(b.data(), b.size() - kAgentTagBytes),
+               tag);
+  std::copy(tag.begin(), tag.end(), b.end() - static_cast<std::ptrdiff_t>(kAgentTagBytes));
 }
 
 TEST(AgentPacket, EveryTypeHasTheDocumentedLength) {
   // The body sizes of agent_messages.hpp, added up by hand from the field list.
-  EXPECT_EQ(encoded(StateMessage{}).size(), 20U + 200U + 4U);
-  EXPECT_EQ(encoded(TeleopMasterMessage{}).size(), 20U + 224U + 4U);
-  EXPECT_EQ(encoded(TeleopSlaveMessage{}).size(), 20U + 177U + 4U);
-  EXPECT_EQ(encoded(SmmsMotionMessage{}).size(), 20U + 152U + 4U);
-  EXPECT_EQ(encoded(SmmsWrenchMessage{}).size(), 20U + 249U + 4U);
-  EXPECT_EQ(encoded(SmmsForwardMessage{}).size(), 20U + 353U + 4U);
-  EXPECT_EQ(kAgentPacketMaxBytes, 377U);
+  EXPECT_EQ(encoded(StateMessage{}).size(), 24U + 200U + 16U);
+  EXPECT_EQ(encoded(TeleopMasterMessage{}).size(), 24U + 224U + 16U);
+  EXPECT_EQ(encoded(TeleopSlaveMessage{}).size(), 24U + 177U + 16U);
+  EXPECT_EQ(encoded(SmmsMotionMessage{}).size(), 24U + 152U + 16U);
+  EXPECT_EQ(encoded(SmmsWrenchMessage{}).size(), 24U + 249U + 16U);
+  EXPECT_EQ(encoded(SmmsForwardMessage{}).size(), 24U + 353U + 16U);
+  EXPECT_EQ(kAgentPacketMaxBytes, 393U);
 }
 
 TEST(AgentPacket, HeaderFieldsSitWhereTheLayoutSays) {
   StateMessage m;
   m.state = sample_state();
-  const auto b = encoded(m, 3, 0x0102030405060708LL, 0xA1B2C3D4U);
+  const auto b = encoded(m, 3, 0x0102030405060708LL, 0xA1B2C3D4U, 9, 0x11223344U);
   EXPECT_EQ(b[0], 'A');
   EXPECT_EQ(b[1], 'N');
-  EXPECT_EQ(b[2], 2);
+  EXPECT_EQ(b[2], 3);
   EXPECT_EQ(b[3], 1);  // kState
   EXPECT_EQ(b[4], 3);
-  EXPECT_EQ(b[5], 0);
-  EXPECT_EQ(b[6] | (b[7] << 8), 224);
-  EXPECT_EQ(b[8], 0xD4);
-  EXPECT_EQ(b[11], 0xA1);
-  EXPECT_EQ(b[12], 0x08);
-  EXPECT_EQ(b[19], 0x01);
+  EXPECT_EQ(b[5], 9);  // receiver
+  EXPECT_EQ(b[6] | (b[7] << 8), 240);
+  EXPECT_EQ(b[8], 0x44);  // epoch
+  EXPECT_EQ(b[11], 0x11);
+  EXPECT_EQ(b[12], 0xD4);  // sequence
+  EXPECT_EQ(b[15], 0xA1);
+  EXPECT_EQ(b[16], 0x08);  // sender time stamp
+  EXPECT_EQ(b[23], 0x01);
   // The first body field is p_x as little-endian IEEE 754: 0.1 = 0x3FB999999999999A.
-  EXPECT_EQ(b[20], 0x9A);
-  EXPECT_EQ(b[27], 0x3F);
+  EXPECT_EQ(b[24], 0x9A);
+  EXPECT_EQ(b[31], 0x3F);
+  // The tag is BLAKE2b-128 of the 224 bytes before it under the link's key.
+  AgentTag tag{};
+  blake2b(test_auth().key, std::span<const std::uint8_t>(b.data(), 224), tag);
+  EXPECT_TRUE(std::equal(tag.begin(), tag.end(), b.begin() + 224));
 }
 
 TEST(AgentPacket, EveryTypeSurvivesTheRoundTripBitForBit) {
@@ -156,13 +174,13 @@ TEST(AgentPacket, RejectsEveryKindOfDamageInTheDocumentedOrder) {
   auto b = good;
   b.pop_back();
   EXPECT_EQ(decode(b, out), PacketError::kLengthMismatch);
-  b.resize(23);
+  b.resize(39);
   EXPECT_EQ(decode(b, out), PacketError::kTooShort);
   b = good;
   b[0] = 'X';
   EXPECT_EQ(decode(b, out), PacketError::kBadMagic);
   b = good;
-  b[2] = 1;  // the first version
+  b[2] = 2;  // the CRC-32 version
   EXPECT_EQ(decode(b, out), PacketError::kUnknownVersion);
   b = good;
   b[3] = 7;
@@ -172,17 +190,16 @@ TEST(AgentPacket, RejectsEveryKindOfDamageInTheDocumentedOrder) {
   TeleopMasterMessage other;
   EXPECT_EQ(decode(good, other), PacketError::kUnexpectedType);
   b = good;
-  b[5] = 1;
-  EXPECT_EQ(decode(b, out), PacketError::kReservedNotZero);
-  b = good;
-  b[6] = 225;  // the length field disagrees with the type's
+  b[6] = 241;  // the length field disagrees with the type's
   EXPECT_EQ(decode(b, out), PacketError::kLengthMismatch);
   b = good;
   b.push_back(0);
   EXPECT_EQ(decode(b, out), PacketError::kLengthMismatch);
   b = good;
   b[100] ^= 0x01;  // one flipped bit in the body
-  EXPECT_EQ(decode(b, out), PacketError::kBadChecksum);
+  EXPECT_EQ(decode(b, out), PacketError::kBadTag);
+  EXPECT_EQ(decode(good, out, test_auth(0x5B)), PacketError::kBadTag);  // another link's key
+  EXPECT_EQ(decode(good, out, LinkAuth{}), PacketError::kNoKey);
   StateMessage nan = m;
   nan.state.pose_rate(2) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(decode(encoded(nan), out), PacketError::kNonFinite);
@@ -195,33 +212,35 @@ TEST(AgentPacket, AFlagByteOtherThanZeroOrOneIsRejected) {
   SmmsForwardMessage f;
   f.target_valid = true;
   auto b = encoded(f);
-  b[20 + 352] = 2;  // the last body byte: target_valid
-  const std::uint32_t c = crc32(std::span<const std::uint8_t>(b.data(), b.size() - 4));
-  for (std::size_t k = 0; k < 4; ++k) {
-    b[b.size() - 4 + k] = static_cast<std::uint8_t>((c >> (8U * k)) & 0xFFU);
-  }
+  b[24 + 352] = 2;  // the last body byte: target_valid
+  resign(b);
   SmmsForwardMessage out;
   EXPECT_EQ(decode(b, out), PacketError::kBadFlag);
 }
 
 TEST(AgentPacket, EncodingIntoATooSmallBufferWritesNothing) {
   std::array<std::uint8_t, 100> small{};
-  EXPECT_EQ(encode_agent_message(AgentHeader{}, StateMessage{}, small), 0U);
+  EXPECT_EQ(encode_agent_message(AgentHeader{}, StateMessage{}, test_auth(), small), 0U);
+  std::array<std::uint8_t, kAgentPacketMaxBytes> big{};
+  EXPECT_EQ(encode_agent_message(AgentHeader{}, StateMessage{}, LinkAuth{}, big), 0U);  // no key
 }
 
 TEST(AgentInbox, HoldsTheNewestStampAndCountsStaleDamagedAndForeignPackets) {
-  AgentInbox<StateMessage> inbox(3);
+  InboxPolicy policy;
+  policy.auth = test_auth();
+  AgentInbox<StateMessage> inbox(3, policy);
   StateMessage m;
   m.state = sample_state();
+  const TimeNs now = 2500;
   EXPECT_FALSE(inbox.has_value());
-  EXPECT_EQ(inbox.accept(encoded(m, 3, 2000, 5)), InboxResult::kAccepted);
-  EXPECT_EQ(inbox.accept(encoded(m, 3, 1000, 6)), InboxResult::kStale);  // overtaken in transit
-  EXPECT_EQ(inbox.accept(encoded(m, 3, 2000, 7)), InboxResult::kStale);  // same stamp
-  EXPECT_EQ(inbox.accept(encoded(m, 4, 3000, 8)), InboxResult::kRejected);
+  EXPECT_EQ(inbox.accept(encoded(m, 3, 2000, 5), now), InboxResult::kAccepted);
+  EXPECT_EQ(inbox.accept(encoded(m, 3, 1000, 6), now), InboxResult::kStale);  // overtaken
+  EXPECT_EQ(inbox.accept(encoded(m, 3, 2000, 7), now), InboxResult::kStale);  // same stamp
+  EXPECT_EQ(inbox.accept(encoded(m, 4, 3000, 8), now), InboxResult::kRejected);
   auto damaged = encoded(m, 3, 4000, 9);
   damaged[30] ^= 0x40;
-  EXPECT_EQ(inbox.accept(damaged), InboxResult::kRejected);
-  EXPECT_EQ(inbox.accept(encoded(TeleopMasterMessage{}, 3, 5000, 10)), InboxResult::kRejected);
+  EXPECT_EQ(inbox.accept(damaged, now), InboxResult::kRejected);
+  EXPECT_EQ(inbox.accept(encoded(TeleopMasterMessage{}, 3, 5000, 10), now), InboxResult::kRejected);
   ASSERT_TRUE(inbox.has_value());
   EXPECT_EQ(inbox.latest().sent, 2000);
   EXPECT_EQ(inbox.latest().sequence, 5U);
@@ -231,35 +250,47 @@ TEST(AgentInbox, HoldsTheNewestStampAndCountsStaleDamagedAndForeignPackets) {
   EXPECT_EQ(c.stale, 2U);
   EXPECT_EQ(c.rejected, 3U);
   EXPECT_EQ(c.by_error[static_cast<std::size_t>(PacketError::kWrongSender)], 1U);
-  EXPECT_EQ(c.by_error[static_cast<std::size_t>(PacketError::kBadChecksum)], 1U);
+  EXPECT_EQ(c.by_error[static_cast<std::size_t>(PacketError::kBadTag)], 1U);
   EXPECT_EQ(c.by_error[static_cast<std::size_t>(PacketError::kUnexpectedType)], 1U);
-  EXPECT_EQ(inbox.accept(encoded(m, 3, 6000, 11)), InboxResult::kAccepted);
+  EXPECT_EQ(inbox.accept(encoded(m, 3, 6000, 11), 6000), InboxResult::kAccepted);
   EXPECT_EQ(inbox.latest().sent, 6000);
 }
 
-TEST(AgentOutbox, NumbersItsMessagesAndStampsItsIndex) {
-  AgentOutbox out(2);
+TEST(AgentOutbox, NumbersItsMessagesAndStampsItsIndexAndTheLink) {
+  AgentOutbox out(2, 5);
   std::array<std::uint8_t, kAgentPacketMaxBytes> b{};
   AgentHeader h;
   StateMessage m;
+  const OutLink link{4, test_auth()};
   for (std::uint32_t k = 0; k < 3; ++k) {
-    const std::size_t n = out.encode(static_cast<TimeNs>(k) * 1000, m, b);
-    ASSERT_EQ(decode_agent_message(std::span<const std::uint8_t>(b.data(), n), h, m),
+    const std::size_t n = out.encode(static_cast<TimeNs>(k) * 1000, m, link, b);
+    ASSERT_EQ(decode_agent_message(std::span<const std::uint8_t>(b.data(), n), link.auth, h, m),
               PacketError::kNone);
     EXPECT_EQ(h.sequence, k);
+    EXPECT_EQ(h.epoch, 5U);
     EXPECT_EQ(h.sender, 2);
+    EXPECT_EQ(h.receiver, 4);
     EXPECT_EQ(h.sent, static_cast<TimeNs>(k) * 1000);
   }
 }
 
-TEST(AgentPacket, SequenceFilterDropsOldAndDuplicatePacketsAcrossTheWrap) {
-  SequenceFilter f;
-  EXPECT_TRUE(f.accept(0xFFFFFFFEU));
-  EXPECT_TRUE(f.accept(0xFFFFFFFFU));
-  EXPECT_TRUE(f.accept(0x00000001U));   // wrapped: newer
-  EXPECT_FALSE(f.accept(0x00000001U));  // duplicate
-  EXPECT_FALSE(f.accept(0xFFFFFFFFU));  // older
-  EXPECT_EQ(f.dropped(), 2U);
+TEST(AgentOutbox, MovesToTheNextEpochWhenItsSequenceWraps) {
+  AgentOutbox out(2, 5);
+  out.resume_at(5, 0xFFFFFFFFU);
+  std::array<std::uint8_t, kAgentPacketMaxBytes> b{};
+  AgentHeader h;
+  StateMessage m;
+  const OutLink link{0, test_auth()};
+  std::size_t n = out.encode(0, m, link, b);
+  ASSERT_EQ(decode_agent_message(std::span<const std::uint8_t>(b.data(), n), link.auth, h, m),
+            PacketError::kNone);
+  EXPECT_EQ(h.epoch, 5U);
+  EXPECT_EQ(h.sequence, 0xFFFFFFFFU);
+  n = out.encode(1, m, link, b);
+  ASSERT_EQ(decode_agent_message(std::span<const std::uint8_t>(b.data(), n), link.auth, h, m),
+            PacketError::kNone);
+  EXPECT_EQ(h.epoch, 6U);
+  EXPECT_EQ(h.sequence, 0U);
 }
 
 }  // namespace

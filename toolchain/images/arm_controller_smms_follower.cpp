@@ -30,7 +30,7 @@ struct SmmsFollowerTest {
   static constexpr const char* kName = "SMMS follower, (7.32)-(7.36)";
   cs::Cooperation cooperation_ = image::cooperation();
   Role role_ = follower(cooperation_);
-  image::Arrival<Role::Inbox> arrival_{role_.inbox()};
+  image::Arrival<Role::Inbox> arrival_{role_.inbox(), 3};
   protocol::AgentOutbox leader_{2};
 
   static Vec3 q0() { return image::placement() + Vec3(0.1, 0.0, 0.0); }
@@ -43,7 +43,7 @@ struct SmmsFollowerTest {
     m.target = cooperation_.bases[1].to_world(local);
     m.wrench = image::weight_share(cooperation_, 1);
     m.target_valid = true;
-    arrival_.encode(leader_, now - kDelay, m);
+    arrival_.encode(leader_, now - kDelay, m, now);
   }
   void receive() { arrival_.deliver(); }
   static bool publish(TimeNs /*now*/) { return true; }  // the follower sends nothing

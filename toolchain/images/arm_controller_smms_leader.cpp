@@ -33,7 +33,7 @@ struct SmmsLeaderTest {
   static constexpr const char* kName = "SMMS leader, Lemma 7.1 and (7.27)-(7.31)";
   cs::Cooperation cooperation_ = image::cooperation();
   Role role_ = leader(cooperation_);
-  image::Arrival<Role::Inbox> arrival_{role_.inbox()};
+  image::Arrival<Role::Inbox> arrival_{role_.inbox(), 2};
   protocol::AgentOutbox master_{1};
   protocol::AgentOutbox self_{2};
 
@@ -42,15 +42,15 @@ struct SmmsLeaderTest {
   void peers(TimeNs now, const image::Plant& /*plant*/) {
     protocol::SmmsMotionMessage m;  // the master at rest at the placement pose
     m.motion.pose = model::PhantomOmni().forward_kinematics(image::placement()).stacked();
-    arrival_.encode(master_, now - kDelay, m);
+    arrival_.encode(master_, now - kDelay, m, now);
   }
   void receive() {
     arrival_.deliver();
     role_.set_measured_wrench(image::weight_share(cooperation_, 0));
   }
   bool publish(TimeNs now) {
-    return image::publish(self_, now, role_.forward()) &&
-           image::publish(self_, now, role_.wrench_message());
+    return image::publish(self_, now, role_.forward(), 3) &&
+           image::publish(self_, now, role_.wrench_message(), 1);
   }
   Vec3 force(const image::Plant& /*plant*/) const {
     return -image::weight_share(cooperation_, 0).head<3>();  // the object pulls the arm down

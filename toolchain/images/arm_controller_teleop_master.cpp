@@ -47,7 +47,7 @@ struct TeleopMasterTest {
   Role role_{model::PhantomOmni(), law(),
              impedance(model::PhantomOmni().forward_kinematics(start()).p),
              node::ForceFeedback::kPredicted, 2};
-  image::Arrival<Role::Inbox> arrival_{role_.inbox()};
+  image::Arrival<Role::Inbox> arrival_{role_.inbox(), 1};
   protocol::AgentOutbox slave_{2};
   protocol::AgentOutbox self_{1};
   Vec3 x0_ = model::PhantomOmni().forward_kinematics(start()).p;
@@ -59,13 +59,13 @@ struct TeleopMasterTest {
     m.environment.position = plant.position();
     m.environment.sent = now;
     m.environment.valid = true;
-    arrival_.encode(slave_, now, m);
+    arrival_.encode(slave_, now, m, now);
   }
   void receive() {
     arrival_.deliver();
     role_.set_operator_force(kOperatorForce);
   }
-  bool publish(TimeNs now) { return image::publish(self_, now, role_.message()); }
+  bool publish(TimeNs now) { return image::publish(self_, now, role_.message(), 2); }
   static Vec3 force(const image::Plant& /*plant*/) { return kOperatorForce; }
   static void started(const image::Plant& /*plant*/) {}
   bool passed(const image::Plant& plant) const {

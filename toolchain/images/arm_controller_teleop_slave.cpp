@@ -38,7 +38,7 @@ struct TeleopSlaveTest {
   static constexpr const char* kName = "teleoperation slave, adaptive NTSM (6.13)-(6.19)";
   Role role_{model::PhantomOmni(), estimator(),          false,       1,
              std::in_place,        model::PhantomOmni(), law_config()};
-  image::Arrival<Role::Inbox> arrival_{role_.inbox()};
+  image::Arrival<Role::Inbox> arrival_{role_.inbox(), 2};
   protocol::AgentOutbox master_{1};
   protocol::AgentOutbox self_{2};
   protocol::TeleopMasterMessage target_{};
@@ -49,13 +49,13 @@ struct TeleopSlaveTest {
     if (target_.state.pose.head<3>().isZero()) {
       target_.state.pose.head<3>() = plant.arm.forward_kinematics(q0()).p + Vec3(0.0, 0.02, 0.0);
     }
-    arrival_.encode(master_, now - kDelay, target_);
+    arrival_.encode(master_, now - kDelay, target_, now);
   }
   void receive() {
     arrival_.deliver();
     role_.set_environment_force(kEnvironment);
   }
-  bool publish(TimeNs now) { return image::publish(self_, now, role_.message()); }
+  bool publish(TimeNs now) { return image::publish(self_, now, role_.message(), 1); }
   // The environment acts on the slave against its sensor's sign: f_e is what the slave
   // applies to it (the plant of sil/plant/arm_plant.hpp), so the arm feels -f_e.
   static Vec3 force(const image::Plant& /*plant*/) { return -kEnvironment; }

@@ -121,30 +121,52 @@ inline node::JointBoardDefaults board_defaults() {
   return d;
 }
 
-// A peer's packet: encoded before the period as it would arrive from the network (the far
-// side's work, not timed), handed to the role's inbox inside the period (the arm
-// controller's, timed).
+// The self-test images' link key. A product build loads each directed link's own key from
+// its provisioning store (the key file of `antsm keygen`); these images use one fixed key so
+// that their bytes and timings are reproducible. The MAC is the firmware's portable BLAKE2b
+// (libsodium has no Cortex-M build).
+inline constexpr protocol::LinkKey kSelfTestKey = {
+    0x61, 0x6E, 0x74, 0x73, 0x6D, 0x2D, 0x73, 0x65, 0x6C, 0x66, 0x2D, 0x74, 0x65, 0x73, 0x74, 0x2D,
+    0x6B, 0x65, 0x79, 0x2D, 0x6E, 0x6F, 0x74, 0x2D, 0x73, 0x65, 0x63, 0x72, 0x65, 0x74, 0x21, 0x21};
+inline protocol::LinkAuth self_test_auth() {
+  return protocol::LinkAuth{kSelfTestKey, &protocol::portable_mac, true};
+}
+
+// A peer's packet: encoded and signed before the period as it would arrive from the network
+// (the far side's work, not timed), authenticated and handed to the role's inbox inside the
+// period (the arm controller's, timed). self: this arm controller's agent index.
 template <typename Inbox>
 class Arrival {
  public:
-  explicit Arrival(Inbox& inbox) : inbox_(&inbox) {}
-  template <protocol::AgentMessage M>
-  void encode(protocol::AgentOutbox& peer, TimeNs sent, const M& m) {
-    size_ = peer.encode(sent, m, bytes_);
+  Arrival(Inbox& inbox, std::uint8_t self) : inbox_(&inbox), self_(self) {
+    protocol::InboxPolicy p;
+    p.auth = self_test_auth();
+    p.receiver = self;
+    inbox.set_policy(p);
   }
-  void deliver() { inbox_->accept(std::span<const std::uint8_t>(bytes_.data(), size_)); }
+  // sent: the peer's stamp; now: when it arrives (this period).
+  template <protocol::AgentMessage M>
+  void encode(protocol::AgentOutbox& peer, TimeNs sent, const M& m, TimeNs now) {
+    size_ = peer.encode(sent, m, protocol::OutLink{self_, self_test_auth()}, bytes_);
+    now_ = now;
+  }
+  void deliver() { inbox_->accept(std::span<const std::uint8_t>(bytes_.data(), size_), now_); }
 
  private:
   Inbox* inbox_;
   std::array<std::uint8_t, protocol::kAgentPacketMaxBytes> bytes_{};
   std::size_t size_ = 0;
+  TimeNs now_ = 0;
+  std::uint8_t self_ = 0;
 };
 
-// A message of the role, encoded as it would leave for the network (the bytes are the check).
+// A message of the role, encoded and signed as it would leave for the network (the bytes are
+// the check); to: the receiving agent's index.
 template <protocol::AgentMessage M>
-bool publish(protocol::AgentOutbox& self, TimeNs now, const M& m) {
+bool publish(protocol::AgentOutbox& self, TimeNs now, const M& m, std::uint8_t to) {
   std::array<std::uint8_t, protocol::kAgentPacketMaxBytes> packet{};
-  return self.encode(now, m, packet) == protocol::kPacketBytes<M>;
+  return self.encode(now, m, protocol::OutLink{to, self_test_auth()}, packet) ==
+         protocol::kPacketBytes<M>;
 }
 
 struct StepTiming {

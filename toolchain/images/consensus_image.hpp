@@ -58,7 +58,7 @@ struct ConsensusTest {
                  : "consensus follower, adaptive NTSM (5.15)-(5.17)";
   ConsensusRole role_{model::PhantomOmni(), consensus_role_config<kEstimator>(), std::in_place,
                       model::PhantomOmni(), consensus_law_config()};
-  Arrival<ConsensusRole::Inbox> arrival_{role_.inbox(0)};
+  Arrival<ConsensusRole::Inbox> arrival_{role_.inbox(0), 1};
   protocol::AgentOutbox leader_{0};
   protocol::AgentOutbox self_{1};
   protocol::StateMessage target_{};
@@ -70,10 +70,10 @@ struct ConsensusTest {
     if (target_.state.pose.head<3>().isZero()) {
       target_.state.pose.head<3>() = plant.arm.forward_kinematics(q0()).p + Vec3(0.03, 0.0, 0.0);
     }
-    arrival_.encode(leader_, now, target_);
+    arrival_.encode(leader_, now, target_, now);
   }
   void receive() { arrival_.deliver(); }
-  bool publish(TimeNs now) { return image::publish(self_, now, role_.message()); }
+  bool publish(TimeNs now) { return image::publish(self_, now, role_.message(), 2); }
   static Vec3 force(const Plant& /*plant*/) { return Vec3::Zero(); }
   void started(const Plant& plant) {
     initial_error_ = (plant.position() - target_.state.pose.head<3>()).norm();

@@ -151,7 +151,7 @@ class ConsensusRole {
       const Inbox& box = inboxes_[uk];
       control::NeighbourSample n;
       n.weight = config_.links[uk].weight;
-      n.valid = box.has_value();
+      n.valid = box.usable(now);  // a silent neighbour under kDrop: its term drops out
       if (n.valid) {
         n.state = box.message().state;
         n.sent = box.latest().sent;

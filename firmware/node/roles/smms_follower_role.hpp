@@ -47,7 +47,7 @@ class SmmsFollowerRole {
     in.now = s.now;
     in.q = s.q;
     in.qd = s.qd;
-    if (inbox_.has_value()) {
+    if (inbox_.usable(s.now)) {  // the leader silent under kDrop: as before the first packet
       const protocol::SmmsForwardMessage& p = inbox_.message();
       const TimeNs sent = inbox_.latest().sent;
       const cs::TaskMotion mapped =

@@ -63,10 +63,14 @@ class SmmsLeaderRole {
     namespace cs = control::smms;
     const cs::Cooperation& c = cooperation_;
     TimeNs sent = s.now;
-    if (inbox_.has_value()) {
+    if (inbox_.usable(s.now)) {
       object_target_ = inbox_.message().motion;  // Remark 7.2: x_O = x_m(t - T_m0)
       sent = inbox_.latest().sent;
-    } else if (!has_target_) {
+    } else if (has_target_) {
+      // The master silent under kDrop: hold the object where it was last commanded, at rest.
+      object_target_.twist.setZero();
+      object_target_.accel.setZero();
+    } else {
       object_target_ = cs::object_motion_from_arm<kSlaves>(c.grasp, 0, world_motion(s.q, s.qd));
       object_target_.twist.setZero();
       object_target_.accel.setZero();

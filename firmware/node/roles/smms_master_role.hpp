@@ -53,12 +53,13 @@ class SmmsMasterRole {
     control::smms::TaskMotion self;
     self.pose = model_.forward_kinematics(s.q).stacked();
     self.twist = model_.geometric_jacobian(s.q) * s.qd;
-    if (inbox_.has_value()) {
+    const bool usable = inbox_.usable(s.now);  // the leader silent under kDrop: no prediction
+    if (usable) {
       predictor_.receive(inbox_.message().wrench);
     }
     const control::smms::WrenchPrediction p =
         control::smms::predict_wrench(predictor_, s.now, self);  // (7.7)
-    prediction_valid_ = p.valid;
+    prediction_valid_ = p.valid && usable;
     prediction_ = p.valid ? p.predicted : Vec6::Zero();
     control::smms::JointImpedanceInput<kDof> ii;
     ii.now = s.now;

@@ -99,7 +99,7 @@ class TeleopMasterRole {
   void force_feedback(TimeNs now, const Vec3& x, const Vec3& xd) {
     force_valid_ = false;
     force_used_.setZero();
-    if (!inbox_.has_value()) {
+    if (!inbox_.usable(now)) {  // silent under kDrop: no force fed back, as before the first
       return;
     }
     const protocol::TeleopSlaveMessage& p = inbox_.message();

@@ -71,7 +71,7 @@ class TeleopSlaveRole {
       in.qd = s.qd;
       in.f_e = f_e_;
       in.master.weight = 1.0;
-      in.master.valid = inbox_.has_value();
+      in.master.valid = inbox_.usable(s.now);  // silent under kDrop: as before the first
       if (in.master.valid) {
         in.master.state = inbox_.message().state;
         in.master.sent = inbox_.latest().sent;

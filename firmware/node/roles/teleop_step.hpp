@@ -40,7 +40,7 @@ control::teleop::PLikeInput<N> p_like_input(const JointSample<N>& s, const Inbox
   in.now = s.now;
   in.q = s.q;
   in.qd = s.qd;
-  in.remote_valid = remote.has_value();
+  in.remote_valid = remote.usable(s.now);  // false while silent under kDrop
   if (in.remote_valid) {
     in.q_remote = remote.message().q;
   }

@@ -18,10 +18,20 @@ namespace antsm::hal {
 // firmware/protocol/instantiations.cpp).
 inline constexpr std::size_t kMaxDatagramBytes = 512;
 
+// Where a datagram came from, on transports that have addresses (UDP: IPv4 and port, host
+// byte order); known false elsewhere (the SIL's channels are point to point).
+struct DatagramSource {
+  std::uint32_t ipv4 = 0;
+  std::uint16_t port = 0;
+  bool known = false;
+  friend bool operator==(const DatagramSource&, const DatagramSource&) = default;
+};
+
 struct Datagram {
   std::array<std::uint8_t, kMaxDatagramBytes> bytes{};
   std::size_t size = 0;
   std::int64_t timestamp_ns = 0;  // receive time (CLOCK_MONOTONIC or simulation), 0 if unknown
+  DatagramSource source{};
 };
 
 enum class LinkSendResult : std::uint8_t {

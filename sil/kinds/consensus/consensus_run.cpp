@@ -74,10 +74,13 @@ ConsensusRun::ConsensusRun(const Scenario& sc, const BusTapFactory& taps)
     agents_.push_back(
         make_agent(sc, sc.arms[i], stream_seed(sc.seed, 100 + i), std::move(in), leader_, taps));
   }
+  std::vector<std::uint8_t> indexes;
   for (std::size_t a = 0; a <= agents_.size(); ++a) {
     outboxes_.emplace_back(static_cast<std::uint8_t>(a));
+    indexes.push_back(static_cast<std::uint8_t>(a));
   }
-  packets_.resize(outboxes_.size());
+  auth_.emplace(sc, indexes);
+  messages_.resize(outboxes_.size());
   build_links();
   Window& w = window_;
   const std::size_t n = agents_.size();
@@ -105,11 +108,15 @@ void ConsensusRun::build_links() {
     int ordinal = 0;
     const auto& in = agents_[i]->links();
     for (std::size_t k = 0; k < in.size(); ++k) {
-      links_.push_back(
-          std::make_unique<Link>(Link{in[k].from, static_cast<int>(i), k,
-                                      Channel<WireBytes>(sc_.network.delay, sc_.network.loss,
-                                                         stream_seed(sc_.seed, stream++), capacity),
-                                      false, 0.0, in[k].from < 0 ? -1 : ordinal}));
+      // Agent indexes: the leader 0, follower j j + 1 (the packets' sender and receiver).
+      const auto from = static_cast<std::uint8_t>(in[k].from + 1);
+      const auto to = static_cast<std::uint8_t>(i + 1);
+      agents_[i]->inbox(k).set_policy(auth_->inbox(from, to, sc_.network.delay));
+      links_.push_back(std::make_unique<Link>(
+          Link{in[k].from, static_cast<int>(i), k,
+               Channel<WireBytes>(sc_.network.delay, sc_.network.loss,
+                                  stream_seed(sc_.seed, stream++), capacity),
+               false, 0.0, in[k].from < 0 ? -1 : ordinal, auth_->out(from, to), SilenceLog{}}));
       if (in[k].from >= 0) {
         ++ordinal;
       }
@@ -123,8 +130,9 @@ void ConsensusRun::control(const PeriodTick& tick, std::span<double> row) {
   for (auto& link : links_) {
     Link& l = *link;
     auto& inbox = agents_[static_cast<std::size_t>(l.to)]->inbox(l.inbox);
-    InboxDelivery<protocol::StateMessage> rx(inbox);
+    InboxDelivery<protocol::StateMessage> rx(inbox, tick.now);
     l.channel.deliver(tick.now, rx);
+    l.silence.observe(inbox, tick.now);
     if (inbox.has_value()) {
       l.max_age_s = std::max(l.max_age_s, to_seconds(inbox.age(tick.now)));
     }
@@ -137,15 +145,15 @@ void ConsensusRun::control(const PeriodTick& tick, std::span<double> row) {
     leader_non_finite_s_ = tick.t_s;
   }
   if (tick.send) {
-    // One packet per agent and period, the same bytes on each of its outgoing links.
+    // One message per agent and period, signed for each of its outgoing links.
     for (std::size_t a = 0; a < outboxes_.size(); ++a) {
-      const protocol::StateMessage m{a == 0 ? leader_state_ : agents_[a - 1]->published()};
-      packets_[a] = encode_for_wire(outboxes_[a], tick.now, m);
+      messages_[a] = protocol::StateMessage{a == 0 ? leader_state_ : agents_[a - 1]->published()};
     }
     for (auto& l : links_) {
-      const int outbox = l->from + 1;  // [0] the leader
-      l->last_lost = l->channel.send(tick.now, packets_[static_cast<std::size_t>(outbox)]) !=
-                     SendResult::kQueued;
+      const auto outbox = static_cast<std::size_t>(l->from + 1);  // [0] the leader
+      l->last_lost =
+          l->channel.send(tick.now, encode_for_wire(outboxes_[outbox], tick.now, messages_[outbox],
+                                                    l->out)) != SendResult::kQueued;
     }
   }
   accumulate(tick.t_s, tick.record);
@@ -204,11 +212,11 @@ void ConsensusRun::accumulate(double t, bool sample) {
 
 void ConsensusRun::finish(const CsvTable& timeseries, RunResult& result) {
   for (const auto& l : links_) {
-    result.links.push_back(
-        link_result(l->from < 0 ? "leader" : sc_.arms[static_cast<std::size_t>(l->from)].name,
-                    sc_.arms[static_cast<std::size_t>(l->to)].name,
-                    l->from < 0 ? graph_.b(l->to) : graph_.a(l->to, l->from), l->channel.stats(),
-                    agents_[static_cast<std::size_t>(l->to)]->inbox(l->inbox), l->max_age_s));
+    result.links.push_back(link_result(
+        l->from < 0 ? "leader" : sc_.arms[static_cast<std::size_t>(l->from)].name,
+        sc_.arms[static_cast<std::size_t>(l->to)].name,
+        l->from < 0 ? graph_.b(l->to) : graph_.a(l->to, l->from), l->channel.stats(),
+        agents_[static_cast<std::size_t>(l->to)]->inbox(l->inbox), l->max_age_s, l->silence));
   }
   std::vector<double> pooled;
   for (const auto& e : window_.errors) {

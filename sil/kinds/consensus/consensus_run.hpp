@@ -15,6 +15,7 @@
 #pragma once
 
 #include "sil/kinds/consensus/consensus_agent.hpp"
+#include "sil/kinds/link_auth.hpp"
 #include "sil/net/agent_wire.hpp"
 #include "sil/net/graph.hpp"
 #include "sil/sim/leader.hpp"
@@ -47,7 +48,9 @@ class ConsensusRun final : public Run {
     Channel<WireBytes> channel;
     bool last_lost = false;
     double max_age_s = 0.0;
-    int ordinal = -1;  // index among the receiving agent's neighbour links (-1: the leader)
+    int ordinal = -1;         // index among the receiving agent's neighbour links (-1: the leader)
+    protocol::OutLink out{};  // the sender's side of the link: receiver and key
+    SilenceLog silence{};
   };
   // The metrics window's samples.
   struct Window {
@@ -77,8 +80,9 @@ class ConsensusRun final : public Run {
   LeaderTrajectory leader_;
   std::vector<std::unique_ptr<ConsensusAgentBase>> agents_;
   std::vector<std::unique_ptr<Link>> links_;
-  std::vector<protocol::AgentOutbox> outboxes_;  // [0] the leader, [i + 1] follower i
-  std::vector<WireBytes> packets_;               // this period's, per outbox
+  std::optional<RunAuth> auth_;
+  std::vector<protocol::AgentOutbox> outboxes_;   // [0] the leader, [i + 1] follower i
+  std::vector<protocol::StateMessage> messages_;  // this period's, per outbox
   control::AgentState leader_state_{};
   std::optional<double> leader_non_finite_s_;
   TimeNs now_ = 0;

@@ -237,11 +237,12 @@ void SmmsRun::finish(const CsvTable& /*timeseries*/, RunResult& result) {
   }
   result.agents[0].convergence_s = w.master_converged;
   result.agents[1].convergence_s = w.object_converged;
-  result.links = {
-      link_result(s.master, s.leader, 1.0, to_leader_.stats(), leader_.inbox(), w.max_age_m0),
-      link_result(s.leader, s.master, 1.0, to_master_.stats(), master_.inbox(), w.max_age_0m),
-      link_result(s.leader, s.follower, 1.0, to_follower_.stats(), follower_.inbox(),
-                  w.max_age_i0)};
+  result.links = {link_result(s.master, s.leader, 1.0, to_leader_.stats(), leader_.inbox(),
+                              w.max_age_m0, silence_[0]),
+                  link_result(s.leader, s.master, 1.0, to_master_.stats(), master_.inbox(),
+                              w.max_age_0m, silence_[1]),
+                  link_result(s.leader, s.follower, 1.0, to_follower_.stats(), follower_.inbox(),
+                              w.max_age_i0, silence_[2])};
   result.pooled_error = result.agents[1].error;
   result.detail = s;
 }

@@ -61,7 +61,15 @@ SmmsRun::SmmsRun(const Scenario& sc, const BusTapFactory& taps)
       human_(arm_named(sc, spec_.master).human_force),
       desired_(spec_.desired_joints),
       stiffness_{spec_.contact_force_stiffness, spec_.contact_torque_stiffness},
-      window_(sc) {
+      window_(sc),
+      auth_(sc, {kSmmsMasterAgent, kSmmsLeaderAgent, kSmmsFollowerAgent}),
+      master_to_leader_(auth_.out(kSmmsMasterAgent, kSmmsLeaderAgent)),
+      leader_to_master_(auth_.out(kSmmsLeaderAgent, kSmmsMasterAgent)),
+      leader_to_follower_(auth_.out(kSmmsLeaderAgent, kSmmsFollowerAgent)) {
+  leader_.inbox().set_policy(auth_.inbox(kSmmsMasterAgent, kSmmsLeaderAgent, sc.network.delay));
+  master_.inbox().set_policy(auth_.inbox(kSmmsLeaderAgent, kSmmsMasterAgent, sc.network.delay));
+  follower_.inbox().set_policy(
+      auth_.inbox(kSmmsLeaderAgent, kSmmsFollowerAgent, spec_.cooperation_delay));
   // Each slave carries its share zeta_i m_O of the object inside its integrator.
   const Vec3 g(0.0, 0.0, -spec_.gravity);
   leader_arm_.set_payload(cooperation_.payload(0),
@@ -115,12 +123,15 @@ void SmmsRun::operator_input(double t) {
 
 void SmmsRun::control(const PeriodTick& tick, std::span<double> row) {
   now_ = tick.now;
-  InboxDelivery<protocol::SmmsMotionMessage> at_leader(leader_.inbox());
-  InboxDelivery<protocol::SmmsWrenchMessage> at_master(master_.inbox());
-  InboxDelivery<protocol::SmmsForwardMessage> at_follower(follower_.inbox());
+  InboxDelivery<protocol::SmmsMotionMessage> at_leader(leader_.inbox(), tick.now);
+  InboxDelivery<protocol::SmmsWrenchMessage> at_master(master_.inbox(), tick.now);
+  InboxDelivery<protocol::SmmsForwardMessage> at_follower(follower_.inbox(), tick.now);
   to_leader_.deliver(tick.now, at_leader);
   to_master_.deliver(tick.now, at_master);
   to_follower_.deliver(tick.now, at_follower);
+  silence_[0].observe(leader_.inbox(), tick.now);
+  silence_[1].observe(master_.inbox(), tick.now);
+  silence_[2].observe(follower_.inbox(), tick.now);
   share_load();
   operator_input(tick.t_s);
   master_arm_.control(tick.now, master_);
@@ -128,14 +139,17 @@ void SmmsRun::control(const PeriodTick& tick, std::span<double> row) {
   leader_arm_.control(tick.now, leader_);
   if (tick.now == 0) {
     // The run starts in a static hold: the follower is given the leader's grasp before it.
-    protocol::AgentOutbox setup(kSmmsLeaderAgent);
-    follower_.inbox().accept(encode_for_wire(setup, 0, leader_.forward()).view());
+    follower_.inbox().accept(
+        encode_for_wire(leader_out_, 0, leader_.forward(), leader_to_follower_).view(), 0);
   }
   follower_arm_.control(tick.now, follower_);
   if (tick.send) {
-    to_leader_.send(tick.now, encode_for_wire(master_out_, tick.now, master_.message()));
-    to_master_.send(tick.now, encode_for_wire(leader_out_, tick.now, leader_.wrench_message()));
-    to_follower_.send(tick.now, encode_for_wire(leader_out_, tick.now, leader_.forward()));
+    to_leader_.send(tick.now,
+                    encode_for_wire(master_out_, tick.now, master_.message(), master_to_leader_));
+    to_master_.send(tick.now, encode_for_wire(leader_out_, tick.now, leader_.wrench_message(),
+                                              leader_to_master_));
+    to_follower_.send(
+        tick.now, encode_for_wire(leader_out_, tick.now, leader_.forward(), leader_to_follower_));
   }
   accumulate(tick.in_window);
   if (!row.empty()) {

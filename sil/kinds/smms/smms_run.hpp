@@ -30,6 +30,7 @@
 #pragma once
 
 #include "firmware/control/smms/internal_wrench.hpp"
+#include "sil/kinds/link_auth.hpp"
 #include "sil/kinds/smms/smms_setup.hpp"
 #include "sil/kinds/smms/smms_window.hpp"
 #include "sil/net/agent_wire.hpp"
@@ -87,6 +88,11 @@ class SmmsRun final : public Run {
   control::smms::InternalWrench<kSlaves> internal_{};
   double squeeze_ = 0.0;
   SmmsWindow window_;
+  RunAuth auth_;
+  protocol::OutLink master_to_leader_{};
+  protocol::OutLink leader_to_master_{};
+  protocol::OutLink leader_to_follower_{};
+  std::array<SilenceLog, 3> silence_{};  // leader hears master, master leader, follower leader
 };
 
 }  // namespace antsm::sil

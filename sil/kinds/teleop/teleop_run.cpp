@@ -45,7 +45,12 @@ TeleopRun::TeleopRun(const Scenario& sc, const BusTapFactory& taps)
                 channel_capacity(sc)),
       to_master_(sc.network.delay, sc.network.loss, stream_seed(sc.seed, 1001),
                  channel_capacity(sc)),
-      human_(master_spec_.human_force) {
+      human_(master_spec_.human_force),
+      auth_(sc, {kTeleopMasterAgent, kTeleopSlaveAgent}),
+      master_to_slave_(auth_.out(kTeleopMasterAgent, kTeleopSlaveAgent)),
+      slave_to_master_(auth_.out(kTeleopSlaveAgent, kTeleopMasterAgent)) {
+  slave_.inbox().set_policy(auth_.inbox(kTeleopMasterAgent, kTeleopSlaveAgent, sc.network.delay));
+  master_.inbox().set_policy(auth_.inbox(kTeleopSlaveAgent, kTeleopMasterAgent, sc.network.delay));
   const std::size_t samples = window_periods(sc);  // every control period of the window
   Window& w = window_;
   w.error_components.reserve(3 * samples);
@@ -88,10 +93,12 @@ std::vector<std::string> TeleopRun::columns() const {
 void TeleopRun::control(const PeriodTick& tick, std::span<double> row) {
   Window& w = window_;
   now_ = tick.now;
-  InboxDelivery<protocol::TeleopMasterMessage> at_slave(slave_.inbox());
-  InboxDelivery<protocol::TeleopSlaveMessage> at_master(master_.inbox());
+  InboxDelivery<protocol::TeleopMasterMessage> at_slave(slave_.inbox(), tick.now);
+  InboxDelivery<protocol::TeleopSlaveMessage> at_master(master_.inbox(), tick.now);
   to_slave_.deliver(tick.now, at_slave);
   to_master_.deliver(tick.now, at_master);
+  slave_hears_master_.observe(slave_.inbox(), tick.now);
+  master_hears_slave_.observe(master_.inbox(), tick.now);
   f_h_ = human_force(human_, tick.t_s);
   master_.set_operator_force(f_h_);
   master_arm_.control(tick.now, master_);
@@ -99,8 +106,10 @@ void TeleopRun::control(const PeriodTick& tick, std::span<double> row) {
   slave_.set_environment_force(slave_arm_.plant().environment_force_now());
   slave_arm_.control(tick.now, slave_);
   if (tick.send) {
-    to_slave_.send(tick.now, encode_for_wire(master_out_, tick.now, master_.message()));
-    to_master_.send(tick.now, encode_for_wire(slave_out_, tick.now, slave_.message()));
+    to_slave_.send(tick.now,
+                   encode_for_wire(master_out_, tick.now, master_.message(), master_to_slave_));
+    to_master_.send(tick.now,
+                    encode_for_wire(slave_out_, tick.now, slave_.message(), slave_to_master_));
   }
   if (slave_.inbox().has_value()) {
     w.max_age_t1 = std::max(w.max_age_t1, to_seconds(slave_.inbox().age(tick.now)));
@@ -261,10 +270,10 @@ void TeleopRun::finish(const CsvTable& table, RunResult& result) {
       }
     }
   }
-  result.links = {
-      link_result(spec_.master, spec_.slave, 1.0, to_slave_.stats(), slave_.inbox(), w.max_age_t1),
-      link_result(spec_.slave, spec_.master, 1.0, to_master_.stats(), master_.inbox(),
-                  w.max_age_t2)};
+  result.links = {link_result(spec_.master, spec_.slave, 1.0, to_slave_.stats(), slave_.inbox(),
+                              w.max_age_t1, slave_hears_master_),
+                  link_result(spec_.slave, spec_.master, 1.0, to_master_.stats(), master_.inbox(),
+                              w.max_age_t2, master_hears_slave_)};
   result.pooled_error = s.error;
   result.detail = tr;
 }

@@ -20,6 +20,7 @@
 #pragma once
 
 #include "firmware/model/phantom_omni.hpp"
+#include "sil/kinds/link_auth.hpp"
 #include "sil/kinds/teleop/teleop_sites.hpp"
 #include "sil/net/agent_wire.hpp"
 #include "sil/sim/run_kind.hpp"
@@ -82,6 +83,11 @@ class TeleopRun final : public Run {
   protocol::AgentOutbox master_out_{kTeleopMasterAgent};
   protocol::AgentOutbox slave_out_{kTeleopSlaveAgent};
   std::vector<Expression> human_;
+  RunAuth auth_;
+  protocol::OutLink master_to_slave_{};
+  protocol::OutLink slave_to_master_{};
+  SilenceLog slave_hears_master_{};
+  SilenceLog master_hears_slave_{};
   Vec3 f_h_ = Vec3::Zero();
   TimeNs now_ = 0;
   Window window_;

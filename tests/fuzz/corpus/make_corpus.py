@@ -5,6 +5,7 @@ are plain TOML files next to this script). Run from anywhere; rewrites the files
 Input formats: see the header comment of each target and tests/fuzz/fuzz_support.hpp."""
 
 import pathlib
+import hashlib
 import struct
 import zlib
 
@@ -81,25 +82,30 @@ def sdo_server():
 
 
 def agent_packets():
-    # Version 2: one header, a body per message type (firmware/protocol/agent_messages.hpp).
+    # Version 3: one header, a body per message type (firmware/protocol/agent_messages.hpp),
+    # a BLAKE2b-128 tag under the fuzz target's test key (32 bytes of 0xA5).
     layouts = {1: "d" * 25, 2: "d" * 28, 3: "d" * 15 + "qb" + "d" * 6, 4: "d" * 19,
                5: "d" * 30 + "qb", 6: "d" * 44 + "b"}
+    key = b"\xa5" * 32
 
-    def packet(kind, seq=7, sender=2):
+    def packet(kind, seq=7, sender=2, receiver=1, epoch=1):
         fmt = "<" + layouts[kind]
-        length = 24 + struct.calcsize(fmt)
+        length = 24 + struct.calcsize(fmt) + 16
         values = [0.01 * k if c == "d" else (123 if c == "q" else 1)
                   for k, c in enumerate(layouts[kind])]
-        body = struct.pack("<2sBBBBHIq", b"AN", 2, kind, sender, 0, length, seq, 123_456_789)
+        body = struct.pack("<2sBBBBHIIq", b"AN", 3, kind, sender, receiver, length, epoch, seq,
+                           123_456_789)
         body += struct.pack(fmt, *values)
-        return body + struct.pack("<I", zlib.crc32(body))
+        return body + hashlib.blake2b(body, key=key, digest_size=16).digest()
     names = {1: "state", 2: "teleop_master", 3: "teleop_slave", 4: "smms_motion",
              5: "smms_wrench", 6: "smms_forward"}
     for kind, name in names.items():
         write("fuzz_agent_packet", name, b"\x00" + packet(kind, seq=0xFFFFFFF0 + kind))
-    write("fuzz_agent_packet", "repair_nan", b"\x03" + packet(1)[:20] + b"\xff" * 8 * 25)
-    write("fuzz_agent_packet", "sequence", b"\x00" + struct.pack(
-        "<8I", 1, 2, 2, 0x80000001, 0x80000002, 0, 0xFFFFFFFF, 3))
+    write("fuzz_agent_packet", "repair_nan", b"\x03" + packet(1)[:24] + b"\xff" * 8 * 25)
+    # (epoch, sequence) byte pairs for the replay window: in order, a duplicate, reordered,
+    # across the wrap into the next epoch, an old epoch.
+    write("fuzz_agent_packet", "sequence", b"\x00" + bytes(
+        [0, 10, 0, 11, 0, 11, 0, 9, 0, 63, 1, 0, 0, 62, 1, 1, 0, 1, 2, 200]))
 
 
 def joint_board():
