@@ -71,6 +71,7 @@ add_library(antsm_sil STATIC
   tool/batch.cpp
   tool/commands.cpp
   tool/grid_size.cpp
+  tool/keygen.cpp
   tool/scenario_list.cpp
   tool/run_scenario.cpp
   tool/preflight.cpp

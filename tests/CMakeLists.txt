@@ -63,6 +63,12 @@ target_link_libraries(antsm_bench_control PRIVATE antsm::firmware benchmark::ben
 target_include_directories(antsm_bench_control PRIVATE "${PROJECT_SOURCE_DIR}")
 add_test(NAME bench_control_smoke COMMAND antsm_bench_control --benchmark_min_time=0.001)
 set_tests_properties(bench_control_smoke PROPERTIES LABELS "bench")
+add_executable(antsm_bench_agent_link bench/bench_agent_link.cpp)
+target_link_libraries(antsm_bench_agent_link PRIVATE antsm::firmware antsm::hal_sodium
+                      benchmark::benchmark antsm_warnings)
+target_include_directories(antsm_bench_agent_link PRIVATE "${PROJECT_SOURCE_DIR}")
+add_test(NAME bench_agent_link_smoke COMMAND antsm_bench_agent_link --benchmark_min_time=0.001)
+set_tests_properties(bench_agent_link_smoke PROPERTIES LABELS "bench")
 add_executable(antsm_bench_sil bench/bench_sil.cpp)
 target_link_libraries(antsm_bench_sil PRIVATE antsm_sil antsm_source_dir benchmark::benchmark antsm_warnings)
 add_test(NAME bench_sil_smoke COMMAND antsm_bench_sil --benchmark_min_time=0.001

@@ -2,7 +2,7 @@
 //   antsm run SCENARIO [--set key=value ...] [--out DIR] [--no-plots] [--case NAME]
 //   antsm sweep SCENARIO --vary key=v1,v2,... [--repeat N] [--jobs N] [--shard K/N] [--out DIR]
 //   antsm sweep-merge OUT SHARD_DIR... [--allow-missing]
-//   antsm list | check SCENARIO | eds DEVICE | bus-load
+//   antsm list | check SCENARIO | eds DEVICE | bus-load | keygen
 //   antsm --version;  --quiet / --json before or after the subcommand
 // SCENARIO is a path or the name of a bundled scenario (sil/common/data_dir.hpp). Exit codes:
 // sil/tool/exit_codes.hpp.
@@ -12,6 +12,7 @@
 #include "sil/tool/commands.hpp"
 #include "sil/tool/exit_codes.hpp"
 #include "sil/tool/grid_size.hpp"
+#include "sil/tool/keygen.hpp"
 #include "sil/tool/sweep.hpp"
 #include "sil/tool/sweep_merge_cli.hpp"
 #include "sil/tool/version.hpp"
@@ -61,6 +62,17 @@ CLI::App* add_eds_command(CLI::App& app, EdsRequest& r) {
   c->add_option("--format", r.format, "eds (CiA 306) or md (the README's table)")
       ->check(CLI::IsMember({"eds", "md"}));
   c->add_option("--out", r.out, "file to write (default: standard output)");
+  return c;
+}
+
+CLI::App* add_keygen_command(CLI::App& app, antsm::sil::KeygenRequest& r) {
+  auto* c = app.add_subcommand("keygen", "write a new key file of the authenticated agent link");
+  c->add_option("--agents", r.agents, "keys for every directed link among agents 0 to N-1")
+      ->check(CLI::Range(2, 256));
+  c->add_option("--scenario", r.scenario, "keys for every directed link of this scenario's run");
+  c->add_option("--set", r.sets, "override a key of the scenario: dotted.key=value (repeatable)");
+  c->add_option("--out", r.out, "the key file to write (mode 0600)")->required();
+  c->add_flag("--force", r.force, "replace an existing key file");
   return c;
 }
 
@@ -137,7 +149,9 @@ int dispatch(int argc, char** argv, bool& json) {
   auto* check = add_check_command(app, scenario, sets);
   antsm::sil::MergeRequest merge_request;
   auto* merge = antsm::sil::add_merge_command(app, merge_request);
-  for (CLI::App* sub : {run, sweep, list, check, merge}) {
+  antsm::sil::KeygenRequest keygen_request;
+  auto* keygen = add_keygen_command(app, keygen_request);
+  for (CLI::App* sub : {run, sweep, list, check, merge, keygen}) {
     add_output_flags(*sub, quiet, json);
   }
 
@@ -164,6 +178,9 @@ int dispatch(int argc, char** argv, bool& json) {
   }
   if (*eds) {
     return antsm::sil::cmd_eds(eds_request.device, eds_request.format, eds_request.out);
+  }
+  if (*keygen) {
+    return antsm::sil::cmd_keygen(keygen_request, mode);
   }
   if (*run) {
     rq.plots = !no_plots;
