@@ -10,9 +10,10 @@ test:
 bench:
 	@scripts/bootstrap.sh host
 	@cmake --preset host-release >/dev/null
-	@cmake --build --preset host-release --target antsm_bench_models antsm_bench_control antsm_bench_sil antsm_bench_mujoco
+	@cmake --build --preset host-release --target antsm_bench_models antsm_bench_control antsm_bench_agent_link antsm_bench_sil antsm_bench_mujoco
 	@build/host-release/tests/antsm_bench_models --benchmark_min_time=0.5
 	@build/host-release/tests/antsm_bench_control --benchmark_min_time=0.5
+	@build/host-release/tests/antsm_bench_agent_link --benchmark_min_time=0.5
 	@build/host-release/tests/antsm_bench_sil
 	@build/host-release/tests/antsm_bench_mujoco --benchmark_min_time=0.5
 
