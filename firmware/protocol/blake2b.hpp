@@ -21,11 +21,11 @@ class Blake2b {
 
   // out_bytes in 1..64, key at most 64 bytes; out of range they are clamped (callers pass
   // compile-time constants, checked by their static_asserts).
-  Blake2b(std::size_t out_bytes, std::span<const std::uint8_t> key) {
-    out_bytes_ = out_bytes == 0 ? 1 : (out_bytes > kMaxOutBytes ? kMaxOutBytes : out_bytes);
-    const std::size_t key_bytes = key.size() > kMaxKeyBytes ? kMaxKeyBytes : key.size();
-    h_ = kIv;
-    h_[0] ^= 0x01010000U ^ (static_cast<std::uint64_t>(key_bytes) << 8U) ^ out_bytes_;  // 2.5
+  Blake2b(std::size_t out_bytes, std::span<const std::uint8_t> key)
+      : h_(initial_state(clamped(out_bytes, 1, kMaxOutBytes),
+                         clamped(key.size(), 0, kMaxKeyBytes))),
+        out_bytes_(clamped(out_bytes, 1, kMaxOutBytes)) {
+    const std::size_t key_bytes = clamped(key.size(), 0, kMaxKeyBytes);
     if (key_bytes > 0) {
       update(key.first(key_bytes));
       fill_ = kBlockBytes;  // the key block, zero padded, is a whole block of its own
@@ -73,6 +73,18 @@ class Blake2b {
       {6, 15, 14, 9, 11, 3, 0, 8, 12, 2, 13, 7, 1, 4, 10, 5},
       {10, 2, 8, 4, 7, 6, 1, 5, 15, 11, 9, 14, 3, 12, 13, 0},
   }};
+
+  static constexpr std::size_t clamped(std::size_t v, std::size_t lo, std::size_t hi) {
+    return v < lo ? lo : (v > hi ? hi : v);
+  }
+
+  // The parameter block's first word (2.5): digest length, key length, fanout 1, depth 1.
+  static constexpr std::array<std::uint64_t, 8> initial_state(std::size_t out_bytes,
+                                                              std::size_t key_bytes) {
+    std::array<std::uint64_t, 8> h = kIv;
+    h[0] ^= 0x01010000U ^ (static_cast<std::uint64_t>(key_bytes) << 8U) ^ out_bytes;
+    return h;
+  }
 
   static constexpr std::uint64_t rotr(std::uint64_t x, unsigned n) {
     return (x >> n) | (x << (64U - n));

@@ -15,6 +15,7 @@
 namespace antsm::sil {
 
 namespace keys_detail {
+namespace {
 
 constexpr std::string_view kFormat = "antsm-link-keys-1";
 
@@ -87,6 +88,7 @@ void check_mode(const std::filesystem::path& path) {
   }
 }
 
+}  // namespace
 }  // namespace keys_detail
 
 void Keyring::add(std::uint8_t from, std::uint8_t to, const protocol::LinkKey& key) {

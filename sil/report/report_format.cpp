@@ -109,6 +109,7 @@ std::string thesis_reference_section(const Scenario& sc, const RunResult& r) {
 }
 
 namespace report_format_links {
+namespace {
 
 // Why packets were rejected and when a sender went silent (the authenticated link), one line
 // per link that has either; nothing when every link was healthy.
@@ -142,6 +143,7 @@ void write_link_security(std::ostream& m, const RunResult& r) {
   }
 }
 
+}  // namespace
 }  // namespace report_format_links
 
 using report_format_links::write_link_security;

@@ -163,6 +163,7 @@ toml::table agent_table(const AgentResult& a) {
 }  // namespace
 
 namespace run_report_links {
+namespace {
 
 // Every rejection reason of the link's inbox with its count, zeros left out.
 toml::table rejected_by_table(const LinkResult& l) {
@@ -189,6 +190,7 @@ toml::array silences_array(const LinkResult& l) {
   return a;
 }
 
+}  // namespace
 }  // namespace run_report_links
 
 using run_report_links::rejected_by_table;

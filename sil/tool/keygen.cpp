@@ -14,6 +14,7 @@
 namespace antsm::sil {
 
 namespace keygen_detail {
+namespace {
 
 // The agent indexes of a run of the scenario: the packets' sender and receiver fields.
 std::vector<std::uint8_t> run_agents(const Scenario& sc) {
@@ -30,6 +31,7 @@ std::vector<std::uint8_t> run_agents(const Scenario& sc) {
   return a;
 }
 
+}  // namespace
 }  // namespace keygen_detail
 
 int cmd_keygen(const KeygenRequest& rq, OutputMode mode) {

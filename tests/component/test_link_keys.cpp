@@ -15,6 +15,7 @@
 
 namespace antsm::sil {
 namespace keys_test {
+namespace {
 
 namespace fs = std::filesystem;
 
@@ -109,5 +110,6 @@ TEST(LinkKeys, DerivedKeysAreAPureFunctionOfTheSeed) {
   EXPECT_EQ(a.find(1, 1), nullptr);
 }
 
+}  // namespace
 }  // namespace keys_test
 }  // namespace antsm::sil

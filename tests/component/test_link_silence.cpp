@@ -17,6 +17,7 @@
 
 namespace antsm::sil {
 namespace silence_test {
+namespace {
 
 const char* const kPair = R"toml(
 [scenario]
@@ -131,5 +132,6 @@ TEST(LinkSilence, DropDiffersFromHoldOnlyWhenANeighbourIsSilent) {
   EXPECT_EQ(hold_ok.agents[0].error.mean, drop_ok.agents[0].error.mean);
 }
 
+}  // namespace
 }  // namespace silence_test
 }  // namespace antsm::sil

@@ -13,6 +13,7 @@
 
 namespace antsm::protocol {
 namespace auth_test {
+namespace {
 
 constexpr std::uint8_t kSender = 2;
 constexpr std::uint8_t kReceiver = 5;
@@ -248,5 +249,6 @@ TEST(AgentAuth, ASilentNeighbourIsHeldOrDroppedPerPolicyAndUsableAgainWhenHeard)
   }
 }
 
+}  // namespace
 }  // namespace auth_test
 }  // namespace antsm::protocol

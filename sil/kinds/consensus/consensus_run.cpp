@@ -36,6 +36,15 @@ std::vector<InLink> links_into(const Graph& g, int i) {
   return in;
 }
 
+// The leader 0 and follower j j + 1: the packets' sender and receiver fields.
+std::vector<std::uint8_t> consensus_agent_indexes(const Scenario& sc) {
+  std::vector<std::uint8_t> a;
+  for (std::size_t k = 0; k <= sc.arms.size(); ++k) {
+    a.push_back(static_cast<std::uint8_t>(k));
+  }
+  return a;
+}
+
 std::unique_ptr<ConsensusAgentBase> make_agent(const Scenario& sc, const ArmSpec& a,
                                                std::uint64_t seed, std::vector<InLink> links,
                                                const LeaderTrajectory& leader,
@@ -61,7 +70,8 @@ ConsensusRun::ConsensusRun(const Scenario& sc, const BusTapFactory& taps)
       adaptive_(controller_.kind == ControllerKind::kAdaptiveNtsm),
       estimating_(controller_.estimator.enabled),
       energy_(!controller_.energy.damping.empty()),
-      selecting_(controller_.selection.enabled) {
+      selecting_(controller_.selection.enabled),
+      auth_(sc, consensus_agent_indexes(sc)) {
   for (std::size_t i = 0; i < sc.arms.size(); ++i) {
     std::vector<InLink> in = links_into(graph_, static_cast<int>(i));
     const auto neighbours =
@@ -74,12 +84,9 @@ ConsensusRun::ConsensusRun(const Scenario& sc, const BusTapFactory& taps)
     agents_.push_back(
         make_agent(sc, sc.arms[i], stream_seed(sc.seed, 100 + i), std::move(in), leader_, taps));
   }
-  std::vector<std::uint8_t> indexes;
   for (std::size_t a = 0; a <= agents_.size(); ++a) {
     outboxes_.emplace_back(static_cast<std::uint8_t>(a));
-    indexes.push_back(static_cast<std::uint8_t>(a));
   }
-  auth_.emplace(sc, indexes);
   messages_.resize(outboxes_.size());
   build_links();
   Window& w = window_;
@@ -111,12 +118,12 @@ void ConsensusRun::build_links() {
       // Agent indexes: the leader 0, follower j j + 1 (the packets' sender and receiver).
       const auto from = static_cast<std::uint8_t>(in[k].from + 1);
       const auto to = static_cast<std::uint8_t>(i + 1);
-      agents_[i]->inbox(k).set_policy(auth_->inbox(from, to, sc_.network.delay));
+      agents_[i]->inbox(k).set_policy(auth_.inbox(from, to, sc_.network.delay));
       links_.push_back(std::make_unique<Link>(
           Link{in[k].from, static_cast<int>(i), k,
                Channel<WireBytes>(sc_.network.delay, sc_.network.loss,
                                   stream_seed(sc_.seed, stream++), capacity),
-               false, 0.0, in[k].from < 0 ? -1 : ordinal, auth_->out(from, to), SilenceLog{}}));
+               false, 0.0, in[k].from < 0 ? -1 : ordinal, auth_.out(from, to), SilenceLog{}}));
       if (in[k].from >= 0) {
         ++ordinal;
       }
@@ -150,7 +157,7 @@ void ConsensusRun::control(const PeriodTick& tick, std::span<double> row) {
       messages_[a] = protocol::StateMessage{a == 0 ? leader_state_ : agents_[a - 1]->published()};
     }
     for (auto& l : links_) {
-      const auto outbox = static_cast<std::size_t>(l->from + 1);  // [0] the leader
+      const std::size_t outbox = l->from < 0 ? 0 : static_cast<std::size_t>(l->from) + 1;
       l->last_lost =
           l->channel.send(tick.now, encode_for_wire(outboxes_[outbox], tick.now, messages_[outbox],
                                                     l->out)) != SendResult::kQueued;

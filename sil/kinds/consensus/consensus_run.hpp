@@ -80,7 +80,6 @@ class ConsensusRun final : public Run {
   LeaderTrajectory leader_;
   std::vector<std::unique_ptr<ConsensusAgentBase>> agents_;
   std::vector<std::unique_ptr<Link>> links_;
-  std::optional<RunAuth> auth_;
   std::vector<protocol::AgentOutbox> outboxes_;   // [0] the leader, [i + 1] follower i
   std::vector<protocol::StateMessage> messages_;  // this period's, per outbox
   control::AgentState leader_state_{};
@@ -93,6 +92,7 @@ class ConsensusRun final : public Run {
   bool selecting_ = false;     // selection indexes per link
   Window window_;
   std::vector<AgentResult> agent_results_;
+  RunAuth auth_;  // the agent indexes: the leader 0, follower j j + 1
 };
 
 }  // namespace antsm::sil
