@@ -3,9 +3,9 @@
 // The primitive is injected as a plain function (MacFunction) chosen once at composition
 // time: portable_mac (blake2b.hpp, this folder) on the Cortex-M images, libsodium's
 // crypto_generichash on Linux hosts (hal/sodium/sodium_mac.hpp). Both compute the same
-// standard function; tests/unit/test_agent_mac.cpp checks they agree bit for bit. One
-// indirect call per packet (not per sample) is the price of keeping every role's type
-// independent of the host library.
+// standard function; tests/unit/test_agent_mac.cpp checks they agree bit for bit. On hosts
+// one indirect call per packet (not per sample) keeps every role's type independent of the
+// host library; on the Cortex-M images the call is direct (compute_tag).
 #pragma once
 
 #include "firmware/protocol/blake2b.hpp"
@@ -28,6 +28,19 @@ using MacFunction = void (*)(const LinkKey& key, std::span<const std::uint8_t> b
 
 inline void portable_mac(const LinkKey& key, std::span<const std::uint8_t> bytes, AgentTag& tag) {
   blake2b(key, bytes, tag);
+}
+
+// The tag with auth's primitive. On M-profile Arm cores (the images) the portable BLAKE2b is
+// the only one and is called directly: the images keep a call graph without indirect calls,
+// which their static stack bound needs (toolchain/checks/check_stack.py).
+inline void compute_tag(const LinkKey& key, MacFunction mac, std::span<const std::uint8_t> bytes,
+                        AgentTag& tag) {
+#if defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'
+  (void)mac;
+  portable_mac(key, bytes, tag);
+#else
+  mac(key, bytes, tag);
+#endif
 }
 
 // Constant-time comparison: the time taken never depends on where two tags differ.

@@ -241,7 +241,7 @@ std::size_t encode_agent_message(const AgentHeader& h, const M& m, const LinkAut
     return 0;
   }
   AgentTag tag{};
-  auth.mac(auth.key, out.first(w.size()), tag);
+  compute_tag(auth.key, auth.mac, out.first(w.size()), tag);
   for (const std::uint8_t b : tag) {
     w.u(b, 1);
   }
@@ -294,7 +294,7 @@ PacketError decode_agent_message(std::span<const std::uint8_t> in, const LinkAut
     return PacketError::kNoKey;
   }
   AgentTag tag{};
-  auth.mac(auth.key, in.first(kSigned), tag);
+  compute_tag(auth.key, auth.mac, in.first(kSigned), tag);
   if (!tags_equal(tag, in.subspan<kSigned, kAgentTagBytes>())) {
     return PacketError::kBadTag;
   }
