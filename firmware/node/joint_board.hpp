@@ -186,20 +186,20 @@ class JointBoard {
 
   void on_command(const hal::Frame& f, TimeNs now) {
     const auto d = protocol::decode_command(f, f.id, params_.max_torque_permille);
-    // 0x6071's range is +-0x6072 (joint_board_limits.hpp): a decoded target is stored.
-    if (d.error != protocol::PdoError::kNone ||
-        !od_.publish(pdo_.target_torque, d.command.torque_permille[params_.command_slot])) {
+    if (d.error != protocol::PdoError::kNone) {
       reject_command(d.error == protocol::PdoError::kLength ? protocol::emcy_code::kPdoLengthError
                                                             : protocol::emcy_code::kCommandRejected,
                      now);
       return;
     }
     rejected_in_row_ = 0;
+    // A stale command stores nothing: a later SYNC applies the last fresh target.
     const bool late = params_.sync_window_ns > 0 && now - last_sync_ns_ > params_.sync_window_ns;
     if (fresh_.judge(d.command.controlword, params_.alive_step, late) != CommandVerdict::kFresh) {
       ++counters_.stale_commands;  // not applied, and the watchdog goes on counting
       return;
     }
+    od_.publish(pdo_.target_torque, d.command.torque_permille[params_.command_slot]);  // +-0x6072
     ++counters_.commands;
     periods_without_command_ = 0;
     last_command_ns_ = now;

@@ -210,6 +210,29 @@ TEST_F(Integrity, TheFeedbackCountsInStatuswordBits14And15) {
   EXPECT_FALSE(joints.repeats(0, fb));
 }
 
+// On a synchronous board a target acts at the next SYNC: a stale command must store nothing
+// that a SYNC would then apply.
+TEST_F(Integrity, AStaleCommandIsNotAppliedAtTheNextSyncEither) {
+  board.boot(now);
+  write(od::kAliveStep, 0, 1, 1);
+  board.on_frame(protocol::nmt_command_frame(protocol::NmtCommand::kStart, kNode), now);
+  for (auto c : {cw::kShutdownCmd, cw::kSwitchOnCmd, cw::kEnableOperationCmd}) {
+    period(0, c);
+  }
+  period(500);
+  period(500);
+  ASSERT_FLOAT_EQ(joint.torque, 0.15F);
+  const hal::Frame repeated = command(-900, cw::kEnableOperationCmd, alive);  // no step
+  now += kMs;
+  board.on_frame(sync(), now);
+  board.on_frame(repeated, now + 3 * kMs / 10);
+  now += kMs;
+  board.on_frame(sync(), now);
+  EXPECT_FLOAT_EQ(joint.torque, 0.15F);
+  EXPECT_EQ(board.dictionary().get(od::kTargetTorque), 500);
+  EXPECT_EQ(board.counters().stale_commands, 1U);
+}
+
 TEST(CommandFreshness, CountsModulo16WithinTheStep) {
   CommandFreshness f;
   const auto cw_of = [](unsigned c) { return static_cast<std::uint16_t>(0x000F | (c << 12U)); };
