@@ -13,7 +13,7 @@
 
 namespace antsm::protocol {
 namespace auth_test {
-namespace {
+namespace test_agent_auth_local {
 
 constexpr std::uint8_t kSender = 2;
 constexpr std::uint8_t kReceiver = 5;
@@ -249,6 +249,6 @@ TEST(AgentAuth, ASilentNeighbourIsHeldOrDroppedPerPolicyAndUsableAgainWhenHeard)
   }
 }
 
-}  // namespace
+}  // namespace test_agent_auth_local
 }  // namespace auth_test
 }  // namespace antsm::protocol

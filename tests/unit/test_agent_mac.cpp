@@ -16,7 +16,7 @@
 
 namespace antsm::protocol {
 namespace mac_test {
-namespace {
+namespace test_agent_mac_local {
 
 TEST(Blake2b, MatchesTheRfc7693AppendixAVector) {
   // BLAKE2b-512("abc"), RFC 7693 Appendix A.
@@ -91,6 +91,6 @@ TEST(AgentMac, RandomKeysAreNotRepeated) {
   EXPECT_NE(hal::sodium::random_key(), hal::sodium::random_key());
 }
 
-}  // namespace
+}  // namespace test_agent_mac_local
 }  // namespace mac_test
 }  // namespace antsm::protocol

@@ -9,7 +9,7 @@
 #include <vector>
 
 namespace antsm::protocol {
-namespace {
+namespace test_agent_packet_local {
 
 control::AgentState sample_state() {
   control::AgentState s;
@@ -293,5 +293,5 @@ TEST(AgentOutbox, MovesToTheNextEpochWhenItsSequenceWraps) {
   EXPECT_EQ(h.sequence, 0U);
 }
 
-}  // namespace
+}  // namespace test_agent_packet_local
 }  // namespace antsm::protocol

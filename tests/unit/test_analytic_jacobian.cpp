@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 namespace antsm::model {
-namespace {
+namespace test_analytic_jacobian_local {
 
 // Quaternion of the FK, sign-aligned with a reference (Lemma 3.2) for differencing.
 template <typename A>
@@ -60,5 +60,5 @@ TEST(AnalyticJacobian, TwoLinkPoseRate) {
   expect_analytic_jacobian_is_pose_rate(TwoLinkPlanar(), 62);
 }
 
-}  // namespace
+}  // namespace test_analytic_jacobian_local
 }  // namespace antsm::model

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 namespace antsm::protocol {
-namespace {
+namespace test_can_frame_local {
 
 TEST(CanFrame, LittleEndianFieldsAsCiA301SendsThem) {
   std::array<std::uint8_t, 8> d{};
@@ -57,5 +57,5 @@ TEST(CobId, ClassifiesThePredefinedConnectionSet) {
   EXPECT_EQ(classify(ext).kind, CobKind::kUnknown);
 }
 
-}  // namespace
+}  // namespace test_can_frame_local
 }  // namespace antsm::protocol

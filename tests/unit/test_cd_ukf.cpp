@@ -10,7 +10,7 @@
 #include <random>
 
 namespace antsm::estimation {
-namespace {
+namespace test_cd_ukf_local {
 
 // Matrix exponential by scaling and squaring of a Taylor series (an independent reference;
 // the fixed-size loop never allocates).
@@ -311,5 +311,5 @@ TEST(JointStateEstimator, KeepingThePositionTermsChangesNoBit) {
   EXPECT_EQ(kept.process_intensity(), plain.process_intensity());
 }
 
-}  // namespace
+}  // namespace test_cd_ukf_local
 }  // namespace antsm::estimation

@@ -8,7 +8,7 @@
 #include <limits>
 
 namespace antsm::math {
-namespace {
+namespace test_cholesky_local {
 
 template <int N>
 Mat<double, N, N> random_spd(test::Sampler& s) {
@@ -73,5 +73,5 @@ TEST(Ldlt, SolveMatchesCholesky) {
   EXPECT_FALSE(Ldlt<3>(bad).ok());
 }
 
-}  // namespace
+}  // namespace test_cholesky_local
 }  // namespace antsm::math

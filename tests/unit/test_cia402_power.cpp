@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace antsm::protocol {
-namespace {
+namespace test_cia402_power_local {
 
 using namespace controlword;
 
@@ -81,5 +81,5 @@ TEST(Cia402Power, StatuswordDecodesBackToEveryState) {
   EXPECT_EQ(p.statusword(statusword::kRemote), 0x0240);
 }
 
-}  // namespace
+}  // namespace test_cia402_power_local
 }  // namespace antsm::protocol

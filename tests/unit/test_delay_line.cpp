@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace antsm::math {
-namespace {
+namespace test_delay_line_local {
 
 constexpr TimeNs kMs = 1'000'000;
 
@@ -102,5 +102,5 @@ TEST(DelayLine, BinarySearchAgreesWithLinearScan) {
   }
 }
 
-}  // namespace
+}  // namespace test_delay_line_local
 }  // namespace antsm::math

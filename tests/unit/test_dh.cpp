@@ -9,7 +9,7 @@
 #include <numbers>
 
 namespace antsm::model {
-namespace {
+namespace test_dh_local {
 
 // A generic 6-joint chain with non-trivial a, alpha, d and offsets.
 DhTable<6> random_table(test::Sampler& s) {
@@ -87,5 +87,5 @@ TEST(Dh, GeometricJacobianMatchesDifferentiatedFk) {
   }
 }
 
-}  // namespace
+}  // namespace test_dh_local
 }  // namespace antsm::model

@@ -5,7 +5,7 @@
 #include <limits>
 
 namespace antsm::estimation {
-namespace {
+namespace test_energy_index_local {
 
 constexpr TimeNs kMs = 1'000'000;
 
@@ -67,5 +67,5 @@ TEST(EnergyIndex, HoldsBetweenWindowsAndRejectsNonFinite) {
   EXPECT_DOUBLE_EQ(e.index(), 1.0);  // a quiet window: nothing stored
 }
 
-}  // namespace
+}  // namespace test_energy_index_local
 }  // namespace antsm::estimation

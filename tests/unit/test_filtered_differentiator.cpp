@@ -5,7 +5,7 @@
 #include <cmath>
 
 namespace antsm::math {
-namespace {
+namespace test_filtered_differentiator_local {
 
 using Diff1 = FilteredDifferentiator<double, 1>;
 using V1 = Vec<double, 1>;
@@ -65,5 +65,5 @@ TEST(FilteredDifferentiator, InvalidParametersRejected) {
   EXPECT_FALSE(Diff1::make(0.09, -1.0).has_value());
 }
 
-}  // namespace
+}  // namespace test_filtered_differentiator_local
 }  // namespace antsm::math

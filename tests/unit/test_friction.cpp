@@ -5,7 +5,7 @@
 #include <cmath>
 
 namespace antsm::model {
-namespace {
+namespace test_friction_local {
 
 TEST(Friction, Equation327ByHand) {
   const FrictionCoefficients c = kThesisFriction;  // (3, 6, 1, 2, 4, 1)
@@ -53,5 +53,5 @@ TEST(Friction, ThesisTaskSpaceFormIsJacobianWeighted) {
             1e-15);
 }
 
-}  // namespace
+}  // namespace test_friction_local
 }  // namespace antsm::model

@@ -6,7 +6,7 @@
 #include <random>
 
 namespace antsm::estimation {
-namespace {
+namespace test_inverse_wishart_local {
 
 TEST(InverseWishart, StartsAtThePriorGuess) {
   const Vec3 omega0(0.1, 0.2, 0.3);
@@ -56,5 +56,5 @@ TEST(InverseWishart, RejectsNonFiniteSamples) {
   EXPECT_DOUBLE_EQ(e.estimate()(0), 1.0);
 }
 
-}  // namespace
+}  // namespace test_inverse_wishart_local
 }  // namespace antsm::estimation

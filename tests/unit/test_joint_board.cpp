@@ -8,7 +8,7 @@
 #include <vector>
 
 namespace antsm::node {
-namespace {
+namespace test_joint_board_local {
 
 using protocol::CanFrame;
 
@@ -418,5 +418,5 @@ TEST_F(JointBoardTest, FullMailboxesAreCounted) {
   EXPECT_EQ(board.counters().tx_failures, 1U);
 }
 
-}  // namespace
+}  // namespace test_joint_board_local
 }  // namespace antsm::node

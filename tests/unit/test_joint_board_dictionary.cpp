@@ -5,7 +5,7 @@
 #include <cstring>
 
 namespace antsm::node {
-namespace {
+namespace test_joint_board_dictionary_local {
 
 // What a generator of the EDS and the README table relies on: every row has a name of its
 // own, and the dictionary built from the rows holds exactly them.
@@ -67,5 +67,5 @@ TEST(JointBoardDictionary, TypedKeysMatchTheirEntries) {
   EXPECT_EQ(od.get(entry::kModeDisplay), 10);
 }
 
-}  // namespace
+}  // namespace test_joint_board_dictionary_local
 }  // namespace antsm::node

@@ -11,7 +11,7 @@
 #include <vector>
 
 namespace antsm::node {
-namespace {
+namespace test_joint_board_parameters_local {
 
 namespace cw = protocol::controlword;
 
@@ -332,5 +332,5 @@ TEST(JointBoardSelfTest, BadNodeIdLeavesTheDictionaryEmpty) {
   EXPECT_TRUE(bus.take().empty());
 }
 
-}  // namespace
+}  // namespace test_joint_board_parameters_local
 }  // namespace antsm::node

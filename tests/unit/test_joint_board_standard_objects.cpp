@@ -13,7 +13,7 @@
 
 // A named namespace: the unit tests are compiled in unity batches with other joint-board tests.
 namespace antsm::node::standard_objects {
-namespace {
+namespace test_joint_board_standard_objects_local {
 
 namespace cw = protocol::controlword;
 using protocol::sdo_abort::kCannotMap;
@@ -383,5 +383,5 @@ TEST_F(StandardObjectsTest, SyncAndEmcyCobIds) {
   EXPECT_EQ(board.power_state(), protocol::PowerState::kFault);
 }
 
-}  // namespace
+}  // namespace test_joint_board_standard_objects_local
 }  // namespace antsm::node::standard_objects

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 namespace antsm::model {
-namespace {
+namespace test_joint_dynamics_local {
 
 template <typename A>
 using State = Vec<double, 2 * A::kDof>;
@@ -96,5 +96,5 @@ TEST(JointDynamics, PowerBalanceUnderTorque) {
   EXPECT_NEAR((e_plus - e_minus) / (2.0 * h), qd.dot(tau), 1e-9);
 }
 
-}  // namespace
+}  // namespace test_joint_dynamics_local
 }  // namespace antsm::model

@@ -7,7 +7,7 @@
 #include <limits>
 
 namespace antsm::control {
-namespace {
+namespace test_joint_pd_local {
 
 using model::PhantomOmni;
 
@@ -50,5 +50,5 @@ TEST(JointPd, NonFiniteInputCommandsZeroTorque) {
             StepStatus::kRejectedNonFinite);
 }
 
-}  // namespace
+}  // namespace test_joint_pd_local
 }  // namespace antsm::control

@@ -7,7 +7,7 @@
 #include <limits>
 
 namespace antsm::protocol {
-namespace {
+namespace test_joint_pdo_local {
 
 TEST(JointPdo, FeedbackRoundTripAndLayout) {
   const JointFeedback fb{-123456, -1500, 0x0627};
@@ -97,5 +97,5 @@ TEST(BusLoad, ThreeJointsAtOneKilohertzFitSeventyPercent) {
   EXPECT_GT(bus_load(separate).load, 0.70);
 }
 
-}  // namespace
+}  // namespace test_joint_pdo_local
 }  // namespace antsm::protocol

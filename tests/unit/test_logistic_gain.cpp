@@ -5,7 +5,7 @@
 #include <cmath>
 
 namespace antsm::control {
-namespace {
+namespace test_logistic_gain_local {
 
 TEST(LogisticGain, Equation518) {
   // a + L / (1 + b^(-p (t - t_mid))): a at -inf, a + L/2 at t_mid, a + L at +inf.
@@ -61,5 +61,5 @@ TEST(LogisticGain, ConstantByDefault) {
   EXPECT_EQ(g.at(123.0), 6.0);
 }
 
-}  // namespace
+}  // namespace test_logistic_gain_local
 }  // namespace antsm::control

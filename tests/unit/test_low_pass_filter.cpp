@@ -6,7 +6,7 @@
 #include <numbers>
 
 namespace antsm::math {
-namespace {
+namespace test_low_pass_filter_local {
 
 using Filter1 = LowPassFilter<double, 1>;
 using V1 = Vec<double, 1>;
@@ -75,5 +75,5 @@ TEST(LowPassFilter, SinglePrecisionTracksDouble) {
   EXPECT_NEAR(static_cast<double>(ff.output()(0)), fd.output()(0), 1e-5);
 }
 
-}  // namespace
+}  // namespace test_low_pass_filter_local
 }  // namespace antsm::math

@@ -7,7 +7,7 @@
 #include <cmath>
 
 namespace antsm::control {
-namespace {
+namespace test_mixed_feedback_local {
 
 constexpr TimeNs kMs = 1'000'000;
 
@@ -167,5 +167,5 @@ TEST(CompensatoryBounds, Equations57To514) {
   EXPECT_NEAR(b.time_varying, 0.6 + 0.5 * 1.0 + b.acceleration_error, 1e-12);  // (5.14)
 }
 
-}  // namespace
+}  // namespace test_mixed_feedback_local
 }  // namespace antsm::control

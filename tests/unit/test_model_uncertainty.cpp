@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 namespace antsm::model {
-namespace {
+namespace test_model_uncertainty_local {
 
 TEST(ModelUncertainty, HalfOfTheTrueValues) {
   // §5.4.1: Delta M = 1/2 M (true). Nominal = true - Delta = true / 2, so true = 2 nominal.
@@ -41,5 +41,5 @@ TEST(ModelUncertainty, Regressor329) {
                    1.0 + 0.6 + 1.0);
 }
 
-}  // namespace
+}  // namespace test_model_uncertainty_local
 }  // namespace antsm::model

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace antsm::control {
-namespace {
+namespace test_neighbour_selection_local {
 
 FollowerInput<3> four_agents(double w1, double w2, double w3, double leader) {
   FollowerInput<3> in;
@@ -87,5 +87,5 @@ TEST(NeighbourSelector, ReevaluatesEveryTnsAndHoldsInBetween) {
   EXPECT_EQ(sel.indexes()[1], 0.0);
 }
 
-}  // namespace
+}  // namespace test_neighbour_selection_local
 }  // namespace antsm::control

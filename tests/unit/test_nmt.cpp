@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 namespace antsm::protocol {
-namespace {
+namespace test_nmt_local {
 
 TEST(Nmt, BootsIntoPreOperationalWithABootUpMessage) {
   NmtSlave n(0x11);
@@ -101,5 +101,5 @@ TEST(Heartbeat, ConsumerWaitsThenWatchesAndReportsLossAndReboot) {
   EXPECT_EQ(c.last_state(0x11), NmtState::kInitialising);
 }
 
-}  // namespace
+}  // namespace test_nmt_local
 }  // namespace antsm::protocol

@@ -15,7 +15,7 @@
 #include <limits>
 
 namespace antsm::control {
-namespace {
+namespace test_ntsm_local {
 
 using model::TwoLinkPlanar;
 using V2 = Vec<double, 2>;
@@ -195,5 +195,5 @@ TEST(AdaptiveNtsm, PublishesWhatNeighboursNeedForTheBounds) {
   EXPECT_EQ(out.published.theta_hat, law.theta_hat());
 }
 
-}  // namespace
+}  // namespace test_ntsm_local
 }  // namespace antsm::control

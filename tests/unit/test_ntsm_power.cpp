@@ -6,7 +6,7 @@
 #include <limits>
 
 namespace antsm::math {
-namespace {
+namespace test_ntsm_power_local {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -104,5 +104,5 @@ TEST(NtsmExponent, SinglePrecision) {
   EXPECT_GT(e.pow_alpha_minus_one(-0.2f), 0.0f);
 }
 
-}  // namespace
+}  // namespace test_ntsm_power_local
 }  // namespace antsm::math

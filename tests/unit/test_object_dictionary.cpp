@@ -7,7 +7,7 @@
 #include <type_traits>
 
 namespace antsm::protocol {
-namespace {
+namespace test_object_dictionary_local {
 
 ObjectDictionary<8> od_test_dictionary() {
   ObjectDictionary<8> od;
@@ -153,5 +153,5 @@ TEST(OdRows, TakeTheTypeFromTheKeyAndTablesAreChecked) {
   EXPECT_STREQ(rows[1].name, "Target torque");
 }
 
-}  // namespace
+}  // namespace test_object_dictionary_local
 }  // namespace antsm::protocol

@@ -8,7 +8,7 @@
 #include <numbers>
 
 namespace antsm::model {
-namespace {
+namespace test_phantom_omni_local {
 
 TEST(PhantomOmni, ClosedFormFkEqualsBothDhForms) {
   const PhantomOmni omni;
@@ -149,5 +149,5 @@ TEST(PhantomOmni, Table34Limits) {
   EXPECT_DOUBLE_EQ(l.position_min(2), -2.45);
 }
 
-}  // namespace
+}  // namespace test_phantom_omni_local
 }  // namespace antsm::model

@@ -9,7 +9,7 @@
 #include <limits>
 
 namespace antsm::math {
-namespace {
+namespace test_pseudo_inverse_local {
 
 TEST(PseudoInverse, SquareInvertibleIsTheInverse) {
   Mat3 j;
@@ -69,5 +69,5 @@ TEST(PseudoInverse, NonFiniteJacobianIsInvalid) {
   EXPECT_EQ(p.inverse, Mat3::Zero());
 }
 
-}  // namespace
+}  // namespace test_pseudo_inverse_local
 }  // namespace antsm::math

@@ -8,7 +8,7 @@
 #include <cmath>
 
 namespace antsm::math {
-namespace {
+namespace test_quaternion_local {
 
 Eigen::Quaterniond to_eigen(const Quatd& q) {
   return {q(0), q(1), q(2), q(3)};
@@ -195,5 +195,5 @@ TEST(Quaternion, SinglePrecisionAgreesWithDouble) {
   EXPECT_LT((quat_product<float>(af, bf).cast<double>() - quat_product<double>(a, b)).norm(), 1e-6);
 }
 
-}  // namespace
+}  // namespace test_quaternion_local
 }  // namespace antsm::math

@@ -7,7 +7,7 @@
 #include <cmath>
 
 namespace antsm::math {
-namespace {
+namespace test_rk4_local {
 
 using V2 = Vec<double, 2>;
 
@@ -41,5 +41,5 @@ TEST(Rk4, TimeDependentRightHandSide) {
   EXPECT_NEAR(x(0), std::sin(1.0), 1e-11);
 }
 
-}  // namespace
+}  // namespace test_rk4_local
 }  // namespace antsm::math

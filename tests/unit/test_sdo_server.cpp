@@ -5,7 +5,7 @@
 #include <string>
 
 namespace antsm::protocol {
-namespace {
+namespace test_sdo_server_local {
 
 constexpr std::uint8_t kNode = 0x11;
 
@@ -210,5 +210,5 @@ TEST(ObjectDictionary, RejectsDuplicatesOverflowAndBadRanges) {
   EXPECT_EQ(od_to_raw(OdType::kI16, -2), 0xFFFEU);
 }
 
-}  // namespace
+}  // namespace test_sdo_server_local
 }  // namespace antsm::protocol

@@ -6,7 +6,7 @@
 #include <limits>
 
 namespace antsm::math {
-namespace {
+namespace test_sign_local {
 
 TEST(Sign, Definition338) {
   EXPECT_EQ(sgn(2.5), 1.0);
@@ -51,5 +51,5 @@ TEST(BoundaryLayer, ElementWiseClamp) {
   EXPECT_EQ((boundary_layer<double, 3>(Vec3(std::nan(""), 1.0, -1.0), 0.1)), Vec3(0.0, 1.0, -1.0));
 }
 
-}  // namespace
+}  // namespace test_sign_local
 }  // namespace antsm::math

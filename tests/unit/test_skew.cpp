@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 namespace antsm::math {
-namespace {
+namespace test_skew_local {
 
 TEST(Skew, ProductIsCrossProduct) {
   test::Sampler s(1);
@@ -31,5 +31,5 @@ TEST(Skew, MatchesTheThesisLayout) {
   EXPECT_EQ(m, expected);
 }
 
-}  // namespace
+}  // namespace test_skew_local
 }  // namespace antsm::math

@@ -16,7 +16,7 @@
 #include <limits>
 
 namespace antsm::control {
-namespace {
+namespace test_sliding_law_core_local {
 
 using model::PhantomOmni;
 using test::kControlPeriod;
@@ -204,5 +204,5 @@ TEST(SlidingLawCore, EstimateStepsByEulerOverThePeriodUpToItsCeiling) {
   EXPECT_EQ(frozen.theta_hat(), 0.25);
 }
 
-}  // namespace
+}  // namespace test_sliding_law_core_local
 }  // namespace antsm::control

@@ -21,7 +21,7 @@
 #include <utility>
 
 namespace antsm::control::smms {
-namespace {
+namespace test_smms_cooperative_ntsm_local {
 
 using model::PhantomOmni;
 using Follower = CooperativeNtsm<PhantomOmni>;
@@ -269,5 +269,5 @@ TEST(SmmsCooperativeNtsm, FollowerTracksNeighbourAndTargetWithTheLoadWrench) {
   }
 }
 
-}  // namespace
+}  // namespace test_smms_cooperative_ntsm_local
 }  // namespace antsm::control::smms

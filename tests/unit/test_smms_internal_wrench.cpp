@@ -11,7 +11,7 @@
 #include <limits>
 
 namespace antsm::control::smms {
-namespace {
+namespace test_smms_internal_wrench_local {
 
 Vec7 pose(const Vec3& p, const Eigen::Quaterniond& q) {
   Vec7 x;
@@ -92,5 +92,5 @@ TEST(SmmsInternalWrench, ThreeContactsCancelAndNonFiniteIsInvalid) {
   EXPECT_EQ(bad.magnitude, Vec6::Zero());
 }
 
-}  // namespace
+}  // namespace test_smms_internal_wrench_local
 }  // namespace antsm::control::smms

@@ -14,7 +14,7 @@
 #include <limits>
 
 namespace antsm::control::smms {
-namespace {
+namespace test_smms_joint_impedance_local {
 
 using model::PhantomOmni;
 using Impedance = JointImpedance<PhantomOmni>;
@@ -136,5 +136,5 @@ TEST(SmmsJointImpedance, NonFiniteInputIsRejectedAndTheReferenceStaysFinite) {
   EXPECT_EQ(imp->rejected(), 2U);
 }
 
-}  // namespace
+}  // namespace test_smms_joint_impedance_local
 }  // namespace antsm::control::smms

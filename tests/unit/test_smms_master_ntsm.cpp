@@ -18,7 +18,7 @@
 #include <limits>
 
 namespace antsm::control::smms {
-namespace {
+namespace test_smms_master_ntsm_local {
 
 using model::PhantomOmni;
 using test::kControlPeriod;
@@ -203,5 +203,5 @@ TEST(SmmsMasterNtsm, TwentyPercentUncertaintyStaysInsideTheBoundaryLayer) {
   EXPECT_TRUE(std::isfinite(late));
 }
 
-}  // namespace
+}  // namespace test_smms_master_ntsm_local
 }  // namespace antsm::control::smms

@@ -14,7 +14,7 @@
 #include <cmath>
 
 namespace antsm::control::smms {
-namespace {
+namespace test_smms_object_grasp_local {
 
 Quatd unit(const Vec4& v) {
   return v.normalized();
@@ -195,5 +195,5 @@ TEST(SmmsBaseFrame, WorldAndLocalAreInverse) {
   EXPECT_NEAR(b.wrench_to_local(h).head<3>().norm(), h.head<3>().norm(), 1e-12);
 }
 
-}  // namespace
+}  // namespace test_smms_object_grasp_local
 }  // namespace antsm::control::smms

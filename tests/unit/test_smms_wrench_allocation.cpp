@@ -15,7 +15,7 @@
 #include <limits>
 
 namespace antsm::control::smms {
-namespace {
+namespace test_smms_wrench_allocation_local {
 
 using Stacked2 = Vec<double, 12>;
 
@@ -215,5 +215,5 @@ TEST(SmmsWrenchAllocation, RejectsBadCoefficientsAndNonFiniteInput) {
   EXPECT_EQ(alloc->rejected(), 2U);
 }
 
-}  // namespace
+}  // namespace test_smms_wrench_allocation_local
 }  // namespace antsm::control::smms

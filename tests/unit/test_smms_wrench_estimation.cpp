@@ -13,7 +13,7 @@
 #include <limits>
 
 namespace antsm::control::smms {
-namespace {
+namespace test_smms_wrench_estimation_local {
 
 using test::kControlPeriod;
 
@@ -103,5 +103,5 @@ TEST(SmmsWrenchEstimation, NonFiniteMeasurementIsRejected) {
   EXPECT_FALSE(predict_wrench(predictor, kControlPeriod, leader_at(0.0)).valid);
 }
 
-}  // namespace
+}  // namespace test_smms_wrench_estimation_local
 }  // namespace antsm::control::smms

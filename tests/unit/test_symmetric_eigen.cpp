@@ -6,7 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 namespace antsm::math {
-namespace {
+namespace test_symmetric_eigen_local {
 
 template <int N>
 void expect_matches_eigen(std::uint32_t seed) {
@@ -49,5 +49,5 @@ TEST(SymmetricEigen, NonFiniteInputDoesNotClaimConvergence) {
   EXPECT_FALSE(symmetric_eigenvalues<3>(a).converged);
 }
 
-}  // namespace
+}  // namespace test_symmetric_eigen_local
 }  // namespace antsm::math

@@ -6,7 +6,7 @@
 #include <limits>
 
 namespace antsm::math {
-namespace {
+namespace test_tanh_local {
 
 TEST(Tanh, AbsoluteErrorAgainstStdTanh) {
   double worst = 0.0;
@@ -28,5 +28,5 @@ TEST(Tanh, SpecialValues) {
   EXPECT_TRUE(std::isnan(tanh_abs_accurate(std::numeric_limits<double>::quiet_NaN())));
 }
 
-}  // namespace
+}  // namespace test_tanh_local
 }  // namespace antsm::math

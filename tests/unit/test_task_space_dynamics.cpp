@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 namespace antsm::model {
-namespace {
+namespace test_task_space_dynamics_local {
 
 // Property 3.8 must reproduce the joint dynamics through tau = J^T u: with
 // x_ddot = J_dot q_dot + J q_ddot, J^T (M_x x_ddot + C_x x_dot + g_x) = M q_ddot + C q_dot + G.
@@ -96,5 +96,5 @@ TEST(TaskSpaceDynamics, ForceMappingIsVirtualWork) {
   EXPECT_NEAR(f.dot(j * qd), tau.dot(qd), 1e-12);
 }
 
-}  // namespace
+}  // namespace test_task_space_dynamics_local
 }  // namespace antsm::model

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 namespace antsm::control {
-namespace {
+namespace test_task_space_law_local {
 
 // tau = M J+ (a - J_dot q_dot) + C q_dot + G must equal J^T (M_x a + C_x x_dot + g_x) with the
 // task-space matrices of Property 3.8.
@@ -63,5 +63,5 @@ TEST(TaskSpaceLaw, ReachableAccelerationIsRealised) {
   EXPECT_LT((tj.j * qdd + tj.j_dot * qd - a).norm(), 1e-10);
 }
 
-}  // namespace
+}  // namespace test_task_space_law_local
 }  // namespace antsm::control

@@ -10,7 +10,7 @@
 #include <limits>
 
 namespace antsm::control::teleop {
-namespace {
+namespace test_teleop_condition_local {
 
 const math::NtsmExponent kAlpha = *math::NtsmExponent::from_ratio(7, 5);
 
@@ -78,5 +78,5 @@ TEST(TeleopCondition, InvalidArgumentsAreReported) {
   EXPECT_FALSE(c.mixed_feedback_better);
 }
 
-}  // namespace
+}  // namespace test_teleop_condition_local
 }  // namespace antsm::control::teleop

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 namespace antsm::control::teleop {
-namespace {
+namespace test_teleop_environment_model_local {
 
 TEST(TeleopEnvironment, StackedFormEqualsTheSpringDamper) {
   // (6.4) Theta_e Phi_e must reproduce (6.3) B x_dot + K x + C 1 for coupled matrices.
@@ -78,5 +78,5 @@ TEST(TeleopEnvironment, RegressorLayout) {
   EXPECT_EQ(Vec3(a.row(1).transpose()), Vec3(5, 2, 1));  // [x_dot_k, x_k, 1]
 }
 
-}  // namespace
+}  // namespace test_teleop_environment_model_local
 }  // namespace antsm::control::teleop

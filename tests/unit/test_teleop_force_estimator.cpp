@@ -16,7 +16,7 @@
 #include <random>
 
 namespace antsm::control::teleop {
-namespace {
+namespace test_teleop_force_estimator_local {
 
 using test::kControlPeriod;
 
@@ -275,5 +275,5 @@ TEST(TeleopForceEstimator, RejectsInvalidConfiguration) {
   EXPECT_TRUE(ForceEstimator<3>::create(c).has_value());
 }
 
-}  // namespace
+}  // namespace test_teleop_force_estimator_local
 }  // namespace antsm::control::teleop

@@ -13,7 +13,7 @@
 #include <limits>
 
 namespace antsm::control::teleop {
-namespace {
+namespace test_teleop_force_predictor_local {
 
 using test::kControlPeriod;
 constexpr TimeNs kDelay = 300'000'000;  // T2 = 0.3 s (§6.3)
@@ -122,5 +122,5 @@ TEST(TeleopForcePredictor, PredictionErrorVanishesForAStaticEnvironment) {
   }
 }
 
-}  // namespace
+}  // namespace test_teleop_force_predictor_local
 }  // namespace antsm::control::teleop

@@ -10,7 +10,7 @@
 #include <limits>
 
 namespace antsm::control::teleop {
-namespace {
+namespace test_teleop_impedance_reference_local {
 
 using test::kControlPeriod;
 
@@ -157,5 +157,5 @@ TEST(TeleopImpedanceReference, RejectsAnInvalidTargetInertia) {
   EXPECT_FALSE(ImpedanceReference<3>::create(c, Vec3::Zero()).has_value());
 }
 
-}  // namespace
+}  // namespace test_teleop_impedance_reference_local
 }  // namespace antsm::control::teleop

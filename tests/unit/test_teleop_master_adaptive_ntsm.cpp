@@ -20,7 +20,7 @@
 #include <numbers>
 
 namespace antsm::control::teleop {
-namespace {
+namespace test_teleop_master_adaptive_ntsm_local {
 
 using model::PhantomOmni;
 using Nominal = model::ScaledArm<PhantomOmni>;
@@ -290,5 +290,5 @@ TEST(TeleopMasterAntsm, PublishesTheDifferentiatedAccelerationWhenAsked) {
   EXPECT_GT(filtered.norm(), 0.01);  // the ramp is seen
 }
 
-}  // namespace
+}  // namespace test_teleop_master_adaptive_ntsm_local
 }  // namespace antsm::control::teleop

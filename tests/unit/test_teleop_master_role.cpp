@@ -9,7 +9,7 @@
 #include <optional>
 
 namespace antsm::node {
-namespace {
+namespace test_teleop_master_role_local {
 
 using Law = control::teleop::MasterAdaptiveNtsm<model::PhantomOmni>;
 
@@ -26,5 +26,5 @@ TEST(TeleopMasterRole, WithoutAReferenceGeneratorItCommandsNoTorque) {
   }
 }
 
-}  // namespace
+}  // namespace test_teleop_master_role_local
 }  // namespace antsm::node

@@ -14,7 +14,7 @@
 #include <limits>
 
 namespace antsm::control::teleop {
-namespace {
+namespace test_teleop_ntsm_no_self_delay_local {
 
 using model::PhantomOmni;
 using test::kControlPeriod;
@@ -134,5 +134,5 @@ TEST(TeleopNtsmNoSelfDelay, TorqueIsClippedToTheDeviceLimits) {
       (out.tau.cwiseAbs().array() <= PhantomOmni::limits().torque_max.array() + 1e-15).all());
 }
 
-}  // namespace
+}  // namespace test_teleop_ntsm_no_self_delay_local
 }  // namespace antsm::control::teleop

@@ -15,7 +15,7 @@
 #include <limits>
 
 namespace antsm::control::teleop {
-namespace {
+namespace test_teleop_p_like_local {
 
 using model::PhantomOmni;
 using test::kControlPeriod;
@@ -130,5 +130,5 @@ TEST(TeleopPLike, DelayedBilateralLoopSynchronises) {
   EXPECT_LT(zm.tail<3>().norm() + zs.tail<3>().norm(), 1e-3);
 }
 
-}  // namespace
+}  // namespace test_teleop_p_like_local
 }  // namespace antsm::control::teleop

@@ -23,7 +23,7 @@
 #include <vector>
 
 namespace antsm::control::teleop {
-namespace {
+namespace test_teleop_slave_adaptive_ntsm_local {
 
 using model::PhantomOmni;
 using Nominal = model::ScaledArm<PhantomOmni>;
@@ -332,5 +332,5 @@ TEST(TeleopSlaveAntsm, FeedbackWithoutSelfDelayUsesTheCurrentPosition) {
   EXPECT_GT((om.e_p - op.e_p).norm(), 0.01);
 }
 
-}  // namespace
+}  // namespace test_teleop_slave_adaptive_ntsm_local
 }  // namespace antsm::control::teleop

@@ -6,7 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 namespace antsm::model {
-namespace {
+namespace test_two_link_planar_local {
 
 using V2 = Vec<double, 2>;
 using M2 = Mat<double, 2, 2>;
@@ -87,5 +87,5 @@ TEST(TwoLinkPlanar, GravityIsTheGradientOfThePotential) {
   }
 }
 
-}  // namespace
+}  // namespace test_two_link_planar_local
 }  // namespace antsm::model

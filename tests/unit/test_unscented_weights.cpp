@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 namespace antsm::estimation {
-namespace {
+namespace test_unscented_weights_local {
 
 TEST(UnscentedWeights, ThesisDefaultsGiveTheClosedForms) {
   // L = 6 (Omni joint state), varkappa = 0, mu = 1e-3, varsigma = 2 (§4.3.5).
@@ -65,5 +65,5 @@ TEST(UnscentedWeights, SigmaPointsReproduceMeanAndCovariance) {
   EXPECT_LT((p - s * s.transpose()).norm(), 1e-8);
 }
 
-}  // namespace
+}  // namespace test_unscented_weights_local
 }  // namespace antsm::estimation
