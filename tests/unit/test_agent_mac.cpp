@@ -6,7 +6,9 @@
 #include "hal/sodium/sodium_mac.hpp"
 
 #include <gtest/gtest.h>
+
 #include <sodium.h>
+#include <algorithm>
 
 #include <array>
 #include <cstdint>
@@ -60,7 +62,7 @@ TEST(Blake2b, EqualsLibsodiumOverRandomKeysMessagesAndLengths) {
                             << out_bytes << " B";
 
     LinkKey link_key{};
-    std::copy_n(key.begin(), link_key.size(), link_key.begin());
+    std::copy_n(key.begin(), std::min(key.size(), link_key.size()), link_key.begin());
     AgentTag a{};
     AgentTag b{};
     portable_mac(link_key, msg, a);
