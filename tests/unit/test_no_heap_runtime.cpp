@@ -38,9 +38,9 @@
 #error "this test must be compiled with EIGEN_RUNTIME_NO_MALLOC"
 #endif
 
-namespace test_no_heap_runtime_local {
+namespace {
 std::atomic<long> g_allocations{0};
-}  // namespace test_no_heap_runtime_local
+}  // namespace
 
 // Replacement global allocation functions that count calls. GCC's -Wmismatched-new-delete
 // cannot see that this operator new allocates with malloc, so it flags the matching free.
@@ -70,7 +70,7 @@ void operator delete[](void* p, std::size_t) noexcept {
 }
 
 namespace antsm {
-namespace test_no_heap_runtime_local {
+namespace {
 
 class NoHeap : public ::testing::Test {
  protected:
@@ -281,5 +281,5 @@ TEST_F(NoHeap, TeleoperationAndCooperationSteps) {
   EXPECT_TRUE(std::isfinite(sink));
 }
 
-}  // namespace test_no_heap_runtime_local
+}  // namespace
 }  // namespace antsm
