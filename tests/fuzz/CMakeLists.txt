@@ -69,6 +69,7 @@ find_package(tomlplusplus REQUIRED)
 # on two cores, which the compiler cache then serves.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 file(GLOB_RECURSE firmware_sources CONFIGURE_DEPENDS "${antsm_root}/firmware/*.cpp")
 add_library(fuzz_firmware STATIC ${firmware_sources})
 target_compile_options(fuzz_firmware PRIVATE -fno-exceptions -fno-rtti)
@@ -77,8 +78,12 @@ target_link_libraries(fuzz_firmware PUBLIC fuzz_flags)
 
 file(GLOB scenario_sources CONFIGURE_DEPENDS "${antsm_root}/sil/scenario/*.cpp"
      "${antsm_root}/sil/net/*.cpp" "${antsm_root}/sil/common/*.cpp")
-add_library(fuzz_scenario_loader STATIC ${scenario_sources})
-target_link_libraries(fuzz_scenario_loader PUBLIC fuzz_firmware tomlplusplus::tomlplusplus)
+# The link's keys (sil/net/link_keys.cpp) and the SIL's MAC (sil/kinds/link_auth.cpp) are
+# libsodium's on hosts (hal/sodium).
+add_library(fuzz_scenario_loader STATIC ${scenario_sources}
+  "${antsm_root}/hal/sodium/sodium_mac.cpp")
+target_link_libraries(fuzz_scenario_loader PUBLIC fuzz_firmware tomlplusplus::tomlplusplus
+  PkgConfig::SODIUM)
 
 file(GLOB_RECURSE engine_sources CONFIGURE_DEPENDS "${antsm_root}/sil/sim/*.cpp"
      "${antsm_root}/sil/kinds/*.cpp")
